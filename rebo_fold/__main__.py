@@ -1,0 +1,3 @@
+from rebo_fold.cli import main
+
+main()

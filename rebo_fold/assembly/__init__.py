@@ -1,0 +1,1 @@
+"""The juggler robot: kinematics, workspace, juggling dynamics and hardware."""

@@ -1,0 +1,68 @@
+"""The ``rebo`` command line.  It only parses, calls and reports.
+
+Each command module registers its commands on ``app`` and imports the heavy
+computing modules inside the command functions, so ``rebo --help`` and
+``rebo --version`` never load trimesh, manifold3d, scipy or matplotlib.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Annotated, Optional
+
+import typer
+from typer.core import TyperGroup
+
+from .. import __version__
+from ..errors import SpecError
+
+
+class UserError(Exception):
+    """Bad input found by the CLI itself (paths, formats, conflicting flags)."""
+
+
+class _ReboGroup(TyperGroup):
+    """Turns every user error into one line on stderr and exit code 2."""
+
+    def invoke(self, ctx):  # type: ignore[override]
+        try:
+            return super().invoke(ctx)
+        except (SpecError, UserError, FileExistsError) as exc:
+            typer.echo(f"rebo: error: {exc}", err=True)
+            raise typer.Exit(2) from None
+
+
+app = typer.Typer(
+    cls=_ReboGroup,
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    help="REBO origami springs: exact crease patterns, folded meshes, stiffness design and the juggler robot. "
+         "Units: mm, N, s, degrees.",
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"rebo_fold {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[Optional[bool], typer.Option("--version", callback=_version, is_eager=True,
+                                                    help="Print the version and exit.")] = None,
+) -> None:
+    """REBO origami springs from the command line."""
+
+
+# Command modules register themselves on import (each keeps its imports lazy).
+from . import pattern_cmds  # noqa: E402,F401
+
+
+def main() -> None:
+    app(prog_name="rebo")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

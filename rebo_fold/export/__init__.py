@@ -1,0 +1,46 @@
+"""Exporters, keyed by file suffix behind one ``export(obj, path)``.
+
+Exporters read the computing packages (``pattern``, ``fold3d``, ...); those
+never import this package.  Each entry names a module and a renderer
+``render(obj, **options) -> bytes``; modules load on first use.
+"""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+from typing import Any, Callable
+
+from .writer import atomic_write
+
+# suffix -> (module, function).  Add a format by adding a line here.
+REGISTRY: dict[str, tuple[str, str]] = {
+    "svg": ("rebo_fold.export.svg", "render_svg"),
+    "dxf": ("rebo_fold.export.dxf", "render_dxf"),
+    "fold": ("rebo_fold.export.fold", "render_fold"),
+    "png": ("rebo_fold.export.png", "render_png"),
+}
+
+
+def formats() -> list[str]:
+    return sorted(REGISTRY)
+
+
+def renderer(fmt: str) -> Callable[..., bytes]:
+    fmt = fmt.lower().lstrip(".")
+    if fmt not in REGISTRY:
+        raise ValueError(f"unknown format {fmt!r}; known: {', '.join(formats())}")
+    module, func = REGISTRY[fmt]
+    return getattr(importlib.import_module(module), func)
+
+
+def render(obj: Any, fmt: str, **options: Any) -> bytes:
+    """The bytes of ``obj`` in format ``fmt`` (a suffix such as 'svg')."""
+    return renderer(fmt)(obj, **options)
+
+
+def export(obj: Any, path: str | Path, **options: Any) -> Path:
+    """Write ``obj`` to ``path`` in the format its suffix names (atomically)."""
+    path = Path(path)
+    atomic_write(path, render(obj, path.suffix, **options))
+    return path

@@ -1,0 +1,68 @@
+"""FOLD 1.1 JSON: the crease pattern, and the folded state when there is one.
+
+Given a ``CreasePattern`` this writes the flat frame (``creasePattern``, mm).
+Given an object with ``.pattern`` and ``.coords3d`` (a folded REBO) it adds
+a ``file_frames`` entry of class ``foldedForm`` with the 3D coordinates and
+the same topology.  Extra data sits under the ``rebo:`` namespace.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+
+from .. import __version__
+from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern
+from ..tolerances import TOL
+
+
+def _coords(a: np.ndarray) -> list[list[float]]:
+    return np.round(np.asarray(a, dtype=float), TOL.precision).tolist()
+
+
+def _topology(pat: CreasePattern) -> dict[str, Any]:
+    return {
+        "edges_vertices": pat.edges_vertices.tolist(),
+        "edges_assignment": pat.edges_assignment.tolist(),
+        "edges_foldAngle": np.round(pat.edges_foldAngle, TOL.precision).tolist(),
+        "faces_vertices": [list(f) for f in pat.faces_vertices],
+    }
+
+
+def fold_dict(obj: Any) -> dict[str, Any]:
+    pat: CreasePattern = obj.pattern if hasattr(obj, "coords3d") else obj
+    data: dict[str, Any] = {
+        "file_spec": 1.1,
+        "file_creator": f"rebo_fold {__version__}",
+        "file_title": "REBO crease pattern",
+        "file_description": f"{pat.spec.describe()}. Units: mm, degrees. {PRINTED_SIDE_NOTE}.",
+        "file_classes": ["singleModel"],
+        "frame_title": "crease pattern",
+        "frame_classes": ["creasePattern"],
+        "frame_attributes": ["2D"],
+        "frame_unit": "mm",
+        "vertices_coords": _coords(pat.vertices_coords),
+        **_topology(pat),
+        "rebo:edges_class": pat.class_names().tolist(),
+        "rebo:printed_side": pat.printed_side,
+        "rebo:spec": pat.spec.to_dict(),
+    }
+    if hasattr(obj, "coords3d"):
+        data["file_frames"] = [{
+            "frame_title": "folded rest state",
+            "frame_classes": ["foldedForm"],
+            "frame_attributes": ["3D"],
+            "frame_parent": 0,
+            "frame_inherit": True,
+            "frame_unit": "mm",
+            "vertices_coords": _coords(obj.coords3d),
+            **_topology(pat),
+        }]
+    return data
+
+
+def render_fold(obj: Any, **_: Any) -> bytes:
+    """FOLD JSON bytes of a crease pattern or a folded REBO."""
+    return (json.dumps(fold_dict(obj), separators=(",", ":"), allow_nan=False) + "\n").encode()

@@ -1,0 +1,1 @@
+"""Folded 3D REBO: rest-state meshes, nested double layers, printable solids."""

@@ -1,0 +1,191 @@
+"""The REBO spec: one frozen, validated value that everything else reads.
+
+Interface units are millimetres and degrees; ``spec.geometry`` gives the
+derived quantities in millimetres and radians.
+
+Reading of the paper's ``a_o, b_o`` (SPEC.md, open question 1): we take
+*reading B* — ``a`` is the larger polygon side (``base_side``) and ``b`` the
+tuck width (``tuck``).  Under reading A (larger side ``a - b``) the paper's
+own juggler double layer could not nest (inner larger side 19 mm, outer
+15 mm); under reading B it nests with 0.87 mm to spare.  ``ReboSpec.from_paper``
+applies the reading; the explicit names are always accepted.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from enum import Enum
+from functools import cached_property
+from typing import Any
+
+from ..errors import SpecError
+from . import geometry as g
+
+BUCKLING_WARN_DEG = 45.0   # the paper: above 45 degrees the REBO may buckle irreversibly
+
+# Sizes beyond these are refused as typos rather than designs (mm unless stated).
+LIMITS = {
+    "n_sides": (3, 64),
+    "n_layers": (1, 1000),
+    "layer_height": (0.5, 500.0),
+    "base_side": (1.0, 2000.0),
+    "thickness": (0.01, 5.0),
+}
+
+
+class ThetaRule(str, Enum):
+    """Which trapezoid angle lays out the pattern."""
+
+    EXACT = "exact"   # 2 atan(tan(pi/n) cos beta): the fold is an exact isometry
+    PAPER = "paper"   # 2 pi cos(beta) / n: the paper's circular-cone limit
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.4g}"
+
+
+@dataclass(frozen=True)
+class ReboSpec:
+    """One single-layer REBO spring.
+
+    ``n_sides`` (n_r) polygon sides, ``n_layers`` (n_l) bellows layers of
+    height ``layer_height`` (dz, mm); ``cone_angle`` (beta, degrees) between a
+    frustum's base and its side; ``base_side`` the larger polygon side (mm);
+    ``tuck`` the extra width folded into each corner fin (mm, b);
+    ``thickness`` of the sheet (mm); ``glue_tab`` width of the seam tab (mm).
+    """
+
+    n_sides: int = 6
+    n_layers: int = 8
+    layer_height: float = 10.0
+    cone_angle: float = 45.0
+    base_side: float = 20.0
+    tuck: float = 5.0
+    theta_rule: ThetaRule = ThetaRule.EXACT
+    thickness: float = 0.2
+    glue_tab: float = 6.0
+
+    # -- construction ------------------------------------------------------
+    @classmethod
+    def from_paper(cls, a: float, b: float, **kwargs: Any) -> "ReboSpec":
+        """Build from the paper's ``a_o, b_o`` under reading B (see module doc)."""
+        return cls(base_side=a, tuck=b, **kwargs)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "ReboSpec":
+        names = {f.name for f in dataclasses.fields(cls)}
+        aliases = {"a": "base_side", "a_o": "base_side", "b": "tuck", "b_o": "tuck",
+                   "beta": "cone_angle", "dz": "layer_height", "n_r": "n_sides", "n_l": "n_layers"}
+        clean: dict[str, Any] = {}
+        for key, value in data.items():
+            name = aliases.get(key, key)
+            if name not in names:
+                raise SpecError(key, "unknown spec key", "one of " + ", ".join(sorted(names)))
+            clean[name] = value
+        return cls(**clean)
+
+    def replace(self, **changes: Any) -> "ReboSpec":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        d["theta_rule"] = self.theta_rule.value
+        return d
+
+    # -- validation --------------------------------------------------------
+    def __post_init__(self) -> None:
+        for name in ("n_sides", "n_layers"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
+                raise SpecError(name, f"must be a whole number, got {value!r}", f"{name} = 6")
+            object.__setattr__(self, name, int(value))
+        for f in dataclasses.fields(self):
+            if f.name in ("n_sides", "n_layers", "theta_rule"):
+                continue
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise SpecError(f.name, f"must be a number, got {value!r}", f"{f.name} = {f.default}")
+            if not math.isfinite(value):
+                raise SpecError(f.name, f"must be finite, got {value}", f"{f.name} = {f.default}")
+            object.__setattr__(self, f.name, float(value))
+        try:
+            object.__setattr__(self, "theta_rule", ThetaRule(self.theta_rule))
+        except ValueError:
+            raise SpecError("theta_rule", f"must be 'exact' or 'paper', got {self.theta_rule!r}",
+                            "theta_rule = exact") from None
+        for name, (lo, hi) in LIMITS.items():
+            value = getattr(self, name)
+            if not lo <= value <= hi:
+                raise SpecError(name, f"= {_fmt(value)} is outside [{lo}, {hi}]",
+                                f"{name} = {_fmt(min(max(value, lo), hi))}")
+        if not 0.0 < self.cone_angle < 90.0:
+            raise SpecError("cone_angle", f"= {_fmt(self.cone_angle)} deg must lie strictly between 0 and 90",
+                            "cone_angle = 45")
+        if self.tuck < 0.0:
+            raise SpecError("tuck", f"= {_fmt(self.tuck)} mm must be >= 0", "tuck = 0")
+        if self.tuck > self.base_side:
+            raise SpecError("tuck", f"= {_fmt(self.tuck)} mm exceeds base_side {_fmt(self.base_side)} mm: "
+                            "each fin would be deeper than the face it hangs from and overlap its neighbour",
+                            f"tuck <= {_fmt(self.base_side)}")
+        self._check_folds()
+        geo = self.geometry
+        if not 0.0 < self.glue_tab <= geo.glue_tab_limit:
+            raise SpecError("glue_tab", f"= {_fmt(self.glue_tab)} mm must be in (0, {_fmt(geo.glue_tab_limit)}] "
+                            "so that no diagonal crease crosses the tab",
+                            f"glue_tab = {_fmt(min(6.0, geo.glue_tab_limit))}")
+
+    @property
+    def min_small_side(self) -> float:
+        """A side shorter than two sheet thicknesses cannot be folded."""
+        return 2.0 * self.thickness
+
+    def _check_folds(self) -> None:
+        # The paper's theta never exceeds the exact one (atan is concave), so the
+        # true frustum's smaller side is the binding one under either rule.
+        n, dz, a = self.n_sides, self.layer_height, self.base_side
+        beta = math.radians(self.cone_angle)
+        small = a - g.side_drop(n, dz, beta)
+        need = self.min_small_side
+        if small > need:
+            return
+        beta_min = math.degrees(g.smallest_feasible_beta(n, dz, a, need))
+        a_min = need + g.side_drop(n, dz, beta)
+        dz_max = (a - need) * math.tan(beta) / math.tan(math.pi / n)
+        raise SpecError(
+            "cone_angle",
+            f"= {_fmt(self.cone_angle)} deg leaves a smaller polygon side of {small:.3f} mm "
+            f"(must be > {_fmt(need)} mm, two sheet thicknesses) for base_side {_fmt(a)} mm, "
+            f"layer_height {_fmt(dz)} mm, n_sides {n}",
+            f"cone_angle >= {math.ceil(beta_min * 10) / 10:.1f}, or base_side >= {math.ceil(a_min * 10) / 10:.1f}"
+            f", or layer_height <= {math.floor(dz_max * 10) / 10:.1f}",
+        )
+
+    def warnings(self) -> list[str]:
+        out = []
+        if self.cone_angle > BUCKLING_WARN_DEG:
+            out.append(f"cone_angle {_fmt(self.cone_angle)} deg is above {BUCKLING_WARN_DEG:g} deg: "
+                       "the paper reports a risk of irreversible buckling")
+        return out
+
+    # -- derived geometry --------------------------------------------------
+    @cached_property
+    def geometry(self) -> g.Geometry:
+        n, dz = self.n_sides, self.layer_height
+        beta = math.radians(self.cone_angle)
+        th_exact = g.theta_exact(n, beta)
+        theta = th_exact if self.theta_rule is ThetaRule.EXACT else g.theta_paper(n, beta)
+        l1 = dz / (2.0 * math.sin(beta))
+        return g.Geometry(
+            n_sides=n, n_layers=self.n_layers, layer_height=dz, beta=beta,
+            base_side=self.base_side, tuck=self.tuck, glue_tab=self.glue_tab,
+            theta=theta, theta_exact=th_exact, alpha=(math.pi - theta) / 2.0, l1=l1,
+            c=l1 * math.tan(theta / 2.0), c_exact=l1 * math.tan(th_exact / 2.0),
+        )
+
+    def describe(self) -> str:
+        return (f"REBO n_sides={self.n_sides} n_layers={self.n_layers} layer_height={_fmt(self.layer_height)}mm "
+                f"cone_angle={_fmt(self.cone_angle)}deg base_side={_fmt(self.base_side)}mm "
+                f"tuck={_fmt(self.tuck)}mm theta_rule={self.theta_rule.value}")
+

@@ -1,0 +1,1 @@
+"""Stiffness prediction and stiffness-targeted design."""

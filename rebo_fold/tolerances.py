@@ -1,0 +1,18 @@
+"""One place for every numeric tolerance in the toolkit (lengths in mm)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    merge: float = 1e-9            # vertices closer than this (mm) are one vertex
+    precision: int = 6             # decimals written to files (1e-6 mm)
+    isometry: float = 1e-9         # relative edge-length error of an exact fold
+    planarity: float = 1e-9        # out-of-plane distance / face size
+    angle: float = 1e-9            # degrees; two fold angles this close are equal
+    flat_fold: float = 1e-6        # degrees from +-180 that count as a flat fold
+
+
+TOL = Tolerances()

@@ -1,0 +1,153 @@
+"""SVG and DXF re-read: true size, layers, closed outline, no doubled lines."""
+
+from __future__ import annotations
+
+import io
+import math
+import xml.etree.ElementTree as ET
+
+import ezdxf
+import numpy as np
+import pytest
+from shapely.geometry import LineString
+from shapely.ops import unary_union
+
+from rebo_fold.export import render
+from rebo_fold.export.drawing import DrawOptions
+from rebo_fold.export.layers import PROFILES, Operation
+from rebo_fold.pattern.layout import build_pattern
+from rebo_fold.pattern.spec import ReboSpec
+
+NS = {"s": "http://www.w3.org/2000/svg"}
+SPECS = [ReboSpec(), ReboSpec(cone_angle=25, base_side=19, tuck=0), ReboSpec(n_sides=4, cone_angle=55, tuck=2)]
+
+
+def parse_svg(data: bytes):
+    root = ET.fromstring(data)
+    w, h = (float(root.get(k).removesuffix("mm")) for k in ("width", "height"))
+    vb = [float(v) for v in root.get("viewBox").split()]
+    unit = w / vb[2]
+    segs, closed = [], []
+    for el in root.iter():
+        tag = el.tag.split("}")[1]
+        if tag == "line":
+            p = [(float(el.get(a)) * unit, (vb[3] - float(el.get(b))) * unit) for a, b in (("x1", "y1"), ("x2", "y2"))]
+            segs.append((el.get("stroke"), float(el.get("stroke-opacity")), p))
+        elif tag == "path":
+            toks = el.get("d").replace("M", "").replace("Z", "").split("L")
+            p = [(float(t.split()[0]) * unit, (vb[3] - float(t.split()[1])) * unit) for t in toks]
+            (closed if el.get("d").endswith("Z") else segs).append((el.get("stroke"), 1.0, p))
+        if tag in ("line", "path"):
+            assert el.get("fill") == "none" and el.get("transform") is None and el.get("class") is None
+    return root, (w, h, vb, unit), segs, closed
+
+
+def lengths_by_assignment(pat):
+    length = pat.edge_lengths()
+    return {a: float(length[pat.edges_assignment == a].sum()) for a in "MV"}
+
+
+def no_overlaps(lines) -> bool:
+    """Segments that double or overlap each other shrink under a union."""
+    total = sum(l.length for l in lines)
+    return math.isclose(unary_union(lines).length, total, rel_tol=1e-7)
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=lambda s: s.describe()[:40])
+def test_laser_svg_true_size_colours_and_lengths(spec):
+    pat = build_pattern(spec)
+    opt = DrawOptions(margin=5)
+    root, (w, h, vb, unit), segs, closed = parse_svg(render(pat, "svg", profile="laser", options=opt))
+    assert vb[:2] == [0, 0] and unit == pytest.approx(1.0)
+    assert w == pytest.approx(pat.width + 10) and h > pat.height + 10
+    prof = PROFILES["laser"].styles
+    cuts = [c for c in closed if c[0] == prof[Operation.CUT].colour]
+    assert len(cuts) == 1 and [c[0] for c in closed if c not in cuts] == [prof[Operation.GLUE].colour]
+    outline = np.array(cuts[0][2])
+    assert np.ptp(outline[:, 0]) == pytest.approx(pat.width) and np.ptp(outline[:, 1]) == pytest.approx(pat.height)
+    want = lengths_by_assignment(pat)
+    for letter, op in (("M", Operation.MOUNTAIN), ("V", Operation.VALLEY)):
+        lines = [LineString(p) for c, _, p in segs if c == prof[op].colour]
+        assert sum(l.length for l in lines) == pytest.approx(want[letter], rel=1e-7)
+        assert no_overlaps(lines)
+    colours = {c for c, _, _ in segs + closed}
+    assert colours <= {s.colour for s in prof.values()}
+
+
+def test_simulator_svg_uses_only_importer_colours_and_fold_opacity():
+    pat = build_pattern(ReboSpec())
+    root, (w, h, vb, unit), segs, closed = parse_svg(render(pat, "svg", profile="simulator"))
+    assert unit == pytest.approx(0.1) and w == pytest.approx(vb[2] * 0.1)
+    assert not closed and all(el.tag.split("}")[1] != "g" for el in root)
+    allowed = {"#000000", "#FF0000", "#0000FF", "#00FF00", "#FFFF00", "#FF00FF"}
+    assert {c for c, _, _ in segs} <= allowed
+    by_angle = {round(abs(a), 4) / 180 for a in pat.edges_foldAngle[pat.edges_assignment != "B"]}
+    assert {round(o, 4) for c, o, _ in segs if c != "#000000"} <= {round(v, 4) for v in by_angle}
+    shortest = min(math.dist(*p) for _, _, p in segs) / unit
+    assert shortest > 3.0                     # survives the importer's 3-unit vertex merge
+    assert len(segs) == len(pat.edges_vertices)
+
+
+def test_svg_text_label_says_what_it_is():
+    data = render(build_pattern(ReboSpec()), "svg").decode()
+    assert "beta=45" in data and "printed side out" in data and "OUTSIDE of the tube" in data
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=lambda s: s.describe()[:40])
+def test_dxf_units_layers_order_and_geometry(spec):
+    pat = build_pattern(spec)
+    doc = ezdxf.read(io.StringIO(render(pat, "dxf").decode()))
+    assert doc.dxfversion == "AC1024" and doc.header["$INSUNITS"] == 4
+    assert not doc.audit().has_errors
+    layers = {l.dxf.name: l.dxf.color for l in doc.layers}
+    for op, style in PROFILES["laser"].styles.items():
+        assert layers[op.value.upper()] == style.aci
+    ents = list(doc.modelspace())
+    assert all(e.dxf.color == 256 for e in ents)                 # BYLAYER
+    last = ents[-1]
+    assert last.dxftype() == "LWPOLYLINE" and last.closed and last.dxf.layer == "CUT"
+    pts = np.array(last.get_points("xy"))
+    assert np.ptp(pts[:, 0]) == pytest.approx(pat.width) and np.ptp(pts[:, 1]) == pytest.approx(pat.height)
+    order = [e.dxf.layer for e in ents]
+    assert order.index("CUT") > max(i for i, l in enumerate(order) if l in ("MOUNTAIN", "VALLEY"))
+    want = lengths_by_assignment(pat)
+    for letter, layer in (("M", "MOUNTAIN"), ("V", "VALLEY")):
+        lines = [LineString([e.dxf.start.vec2, e.dxf.end.vec2]) for e in ents
+                 if e.dxftype() == "LINE" and e.dxf.layer == layer]
+        assert sum(l.length for l in lines) == pytest.approx(want[letter], rel=1e-7)
+        assert no_overlaps(lines)
+
+
+def test_perforation_makes_real_dashes_and_kerf_moves_only_cuts():
+    pat = build_pattern(ReboSpec())
+    plain = ezdxf.read(io.StringIO(render(pat, "dxf").decode())).modelspace()
+    opt = DrawOptions(perforation=(2.0, 1.0), kerf=0.2)
+    perf = list(ezdxf.read(io.StringIO(render(pat, "dxf", options=opt).decode())).modelspace())
+    dashes = [e for e in perf if e.dxftype() == "LINE" and e.dxf.layer in ("MOUNTAIN", "VALLEY")]
+    lengths = np.array([math.dist(e.dxf.start, e.dxf.end) for e in dashes])
+    assert len(dashes) > 3 * len([e for e in plain if e.dxftype() == "LINE"])
+    assert lengths.max() <= 2.0 + 1e-5
+    cut = np.array(perf[-1].get_points("xy"))
+    assert np.ptp(cut[:, 0]) == pytest.approx(pat.width + 0.2) and np.ptp(cut[:, 1]) == pytest.approx(pat.height + 0.2)
+    crease_total = sum(math.dist(e.dxf.start, e.dxf.end) for e in plain if e.dxftype() == "LINE")
+    cut_share = lengths.sum() / crease_total
+    assert 0.55 < cut_share < 0.75                               # about cut / (cut + bridge) = 2/3
+
+
+def test_print_profile_has_dashed_creases_and_dxf_linetypes():
+    pat = build_pattern(ReboSpec())
+    svg = render(pat, "svg", profile="print").decode()
+    assert 'stroke-dasharray="2 1.2"' in svg and 'stroke-dasharray="3 1 0.6 1"' in svg
+    doc = ezdxf.read(io.StringIO(render(pat, "dxf", profile="print").decode()))
+    assert doc.layers.get("VALLEY").dxf.linetype == "DASHED"
+
+
+def test_outputs_are_deterministic():
+    pat = build_pattern(ReboSpec())
+    for fmt in ("svg", "dxf", "fold"):
+        assert render(pat, fmt) == render(build_pattern(ReboSpec()), fmt)
+
+
+def test_png_preview_is_a_png():
+    data = render(build_pattern(ReboSpec()), "png")
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
