@@ -114,6 +114,8 @@ def test_dxf_units_layers_order_and_geometry(spec):
     for letter, layer in (("M", "MOUNTAIN"), ("V", "VALLEY")):
         lines = [LineString([e.dxf.start.vec2, e.dxf.end.vec2]) for e in ents
                  if e.dxftype() == "LINE" and e.dxf.layer == layer]
+        lines += [LineString(e.get_points("xy")) for e in ents
+                  if e.dxftype() == "LWPOLYLINE" and e.dxf.layer == layer and not e.closed]
         assert sum(l.length for l in lines) == pytest.approx(want[letter], rel=1e-7)
         assert no_overlaps(lines)
 
@@ -125,11 +127,11 @@ def test_perforation_makes_real_dashes_and_kerf_moves_only_cuts():
     perf = list(ezdxf.read(io.StringIO(render(pat, "dxf", options=opt).decode())).modelspace())
     dashes = [e for e in perf if e.dxftype() == "LINE" and e.dxf.layer in ("MOUNTAIN", "VALLEY")]
     lengths = np.array([math.dist(e.dxf.start, e.dxf.end) for e in dashes])
-    assert len(dashes) > 3 * len([e for e in plain if e.dxftype() == "LINE"])
+    assert len(dashes) > 3 * len([e for e in plain if e.dxf.layer in ("MOUNTAIN", "VALLEY")])
     assert lengths.max() <= 2.0 + 1e-5
     cut = np.array(perf[-1].get_points("xy"))
     assert np.ptp(cut[:, 0]) == pytest.approx(pat.width + 0.2) and np.ptp(cut[:, 1]) == pytest.approx(pat.height + 0.2)
-    crease_total = sum(math.dist(e.dxf.start, e.dxf.end) for e in plain if e.dxftype() == "LINE")
+    crease_total = sum(lengths_by_assignment(pat).values())
     cut_share = lengths.sum() / crease_total
     assert 0.55 < cut_share < 0.75                               # about cut / (cut + bridge) = 2/3
 

@@ -81,3 +81,10 @@ def resolve(preset: str | None, spec_file: Path | None, changes: dict[str, Any])
                             "a TOML spec file with [outer] and [inner] tables")
         return DoubleSpec(outer=design.outer.replace(**changes), inner=design.inner.replace(**changes))
     return design.replace(**changes)
+
+
+def parts(design, part: str = "both"):
+    """The single specs of a design by part name (see pattern.double.design_parts)."""
+    from ..pattern.double import design_parts
+
+    return design_parts(design, part)

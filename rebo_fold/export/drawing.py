@@ -79,43 +79,50 @@ class Drawing:
         return sorted(self.paths, key=lambda p: (rank[p.op], p.role == "outline"))
 
 
-def chain_collinear(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
-    """Join edges that meet end to end in a straight line; returns (2, 2) segments."""
+def chain_edges(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
+    """Join edges of one operation into polylines through vertices where exactly
+    two of them meet, so a cutter traces each chain in one pass; points in the
+    middle of a straight run are dropped."""
     incident: dict[int, list[int]] = {}
     for i, (a, b) in enumerate(edges.tolist()):
         incident.setdefault(a, []).append(i)
         incident.setdefault(b, []).append(i)
-    unit = coords[edges[:, 1]] - coords[edges[:, 0]]
-    unit /= np.linalg.norm(unit, axis=1, keepdims=True)
-
-    def through(v: int, e: int) -> int | None:
-        """The edge that continues edge e straight on through vertex v, if any."""
-        inc = incident[v]
-        if len(inc) != 2:
-            return None
-        other = inc[0] if inc[1] == e else inc[1]
-        return other if abs(unit[e, 0] * unit[other, 1] - unit[e, 1] * unit[other, 0]) < 1e-9 else None
-
     seen = np.zeros(len(edges), dtype=bool)
     out = []
     for start in range(len(edges)):
         if seen[start]:
             continue
         seen[start] = True
-        ends = []
+        halves = []
         for v in edges[start].tolist():          # walk away from the edge in both directions
-            e, cur = start, v
-            while (nxt := through(cur, e)) is not None and not seen[nxt]:
+            e, cur, walk = start, v, [v]
+            while len(incident[cur]) == 2:
+                nxt = incident[cur][0] if incident[cur][1] == e else incident[cur][1]
+                if seen[nxt]:
+                    break
                 seen[nxt] = True
                 a, b = edges[nxt].tolist()
                 e, cur = nxt, (b if a == cur else a)
-            ends.append(cur)
-        out.append(coords[ends])
+                walk.append(cur)
+            halves.append(walk)
+        chain = halves[0][::-1] + halves[1]
+        out.append(_drop_straight(coords[chain]))
     return out
 
 
+def _drop_straight(points: np.ndarray) -> np.ndarray:
+    """Remove interior points of an open polyline that lie on a straight run."""
+    if len(points) < 3:
+        return points
+    a, b = points[1:-1] - points[:-2], points[2:] - points[1:-1]
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    scale = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
+    keep = np.concatenate([[True], np.abs(cross) > 1e-9 * scale, [True]])
+    return points[keep]
+
+
 def perforate(segment: np.ndarray, cut: float, bridge: float) -> list[np.ndarray]:
-    """Split a straight segment into real cut dashes, centred, with bridges between."""
+    """Split one straight segment into real cut dashes, centred, with bridges between."""
     p, q = segment[0], segment[-1]
     length = float(np.linalg.norm(q - p))
     if length <= 0:
@@ -179,9 +186,10 @@ def build_drawing(pat: CreasePattern, profile: str | Profile = "laser",
         edges = pat.edges_vertices[sel]
         for angle in np.unique(angles):
             group = edges[angles == angle]
-            segs = chain_collinear(group, xy) if prof.merge_collinear else [xy[e] for e in group]
+            segs = chain_edges(group, xy) if prof.merge_collinear else [xy[e] for e in group]
             if opt.perforation:
-                segs = [d for s in segs for d in perforate(s, *opt.perforation)]
+                segs = [d for s in segs for a, b in zip(s[:-1], s[1:])
+                        for d in perforate(np.stack([a, b]), *opt.perforation)]
             paths.extend(Path2D(op, s, fold_angle=float(angle)) for s in segs)
 
     loop = xy[pat.outline()]

@@ -29,7 +29,8 @@ def drawing_to_dxf(drawing: Drawing, prof: Profile) -> bytes:
 
 
 def _build(drawing: Drawing, prof: Profile) -> bytes:
-    doc = ezdxf.new("R2010", setup=True)
+    dashed = any(st.linetype != "CONTINUOUS" for st in prof.styles.values())
+    doc = ezdxf.new("R2010", setup=["linetypes"] if dashed else False)   # no unused tables: faster
     doc.units = units.MM
     doc.header["$INSUNITS"] = 4
     doc.header["$MEASUREMENT"] = 1          # metric

@@ -41,7 +41,7 @@ class Profile:
     styles: dict[Operation, Style]
     border_colour: str | None = None     # simulator: the outline is a "border", not a cut
     opacity_from_angle: bool = False     # simulator: stroke-opacity = |fold angle| / 180
-    merge_collinear: bool = True         # join collinear crease segments into one line
+    merge_collinear: bool = True         # chain connected crease segments into polylines
     user_unit: float = 1.0               # mm per SVG user unit
     flat: bool = False                   # no <g> layers: every element at the top level
 
