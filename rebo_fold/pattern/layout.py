@@ -43,6 +43,7 @@ CLASSES = (
     "tab_hinge",     # fold between the last fin ply and the glue tab
     "tab_layer",     # layer-boundary crease across the glue tab
     "tab_waist",     # waist crease across the glue tab
+    "mount_hinge",   # fold between an end panel and a mounting tab (pattern extensions)
 )
 FLAT_FOLDS = ("fin_fold", "tab_hinge")   # folded flat: sign set by the design, not by geometry
 GLUE_CLASSES = ("tab_hinge", "tab_layer", "tab_waist")
@@ -64,6 +65,9 @@ class CreasePattern:
     faces_vertices: list[tuple[int, ...]]
     edges_foldAngle: np.ndarray = field(repr=False)   # (E,) degrees, valley positive
     printed_side: str = PRINTED_SIDE
+    # Extensions (e.g. mounting tabs) append vertices with row label -1 and give
+    # their rest positions here, in order: the REBO's own vertices keep theirs.
+    extra_rest: np.ndarray | None = field(default=None, repr=False)
 
     @cached_property
     def edges_assignment(self) -> np.ndarray:
@@ -92,7 +96,12 @@ class CreasePattern:
 
     def rest_coords(self) -> np.ndarray:
         """3D rest-state position of every vertex (mm)."""
-        return rest_state(self.spec, self.vertices_rows, self.vertices_slots)
+        own = self.vertices_rows >= 0
+        coords = np.empty((len(self.vertices_rows), 3))
+        coords[own] = rest_state(self.spec, self.vertices_rows[own], self.vertices_slots[own])
+        if not own.all():
+            coords[~own] = self.extra_rest
+        return coords
 
     def outline(self) -> np.ndarray:
         """The cut outline as one closed loop of vertex indices (counter-clockwise)."""
