@@ -20,6 +20,7 @@ _EXPORTS = {
     "rest_state": "rebo_fold.pattern.rest_state",
     "preset": "rebo_fold.pattern.presets",
     "export": "rebo_fold.export",
+    "write_patterns": "rebo_fold.export.bundle",
 }
 
 __all__ = sorted(_EXPORTS) + ["__version__"]

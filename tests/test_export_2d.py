@@ -153,3 +153,20 @@ def test_outputs_are_deterministic():
 def test_png_preview_is_a_png():
     data = render(build_pattern(ReboSpec()), "png")
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("beta", [20, 35, 60])
+def test_diagonals_are_drawn_at_alpha(beta):
+    spec = ReboSpec(cone_angle=beta, tuck=0 if beta < 30 else 4)
+    pat = build_pattern(spec)
+    _, _, segs, _ = parse_svg(render(pat, "svg"))
+    valley = PROFILES["laser"].styles[Operation.VALLEY].colour
+    angles = []
+    for colour, _, pts in segs:
+        p = np.array(pts)
+        d = np.diff(p, axis=0)
+        for dx, dy in d[(np.abs(d[:, 0]) > 1e-6) & (np.abs(d[:, 1]) > 1e-6)]:
+            assert colour == valley                       # only the diagonals are slanted
+            angles.append(math.degrees(math.atan2(abs(dy), abs(dx))))
+    assert len(angles) == 2 * spec.n_sides * spec.n_layers
+    assert np.allclose(angles, math.degrees(spec.geometry.alpha), atol=1e-4)

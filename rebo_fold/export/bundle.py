@@ -40,3 +40,11 @@ def pattern_outputs(design: ReboSpec | DoubleSpec, *, part: str = "both",
 
 def drawing_options(**kwargs: Any) -> DrawOptions:
     return DrawOptions(**{k: v for k, v in kwargs.items() if v is not None})
+
+
+def write_patterns(design: ReboSpec | DoubleSpec, out_dir, *, force: bool = False, **kwargs: Any):
+    """One call from Python: render every part and format, write them and the manifest.
+
+    Takes the keyword arguments of ``pattern_outputs``; returns the manifest path.
+    """
+    return pattern_outputs(design, **kwargs).commit(out_dir, force=force)
