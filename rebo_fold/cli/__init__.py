@@ -26,9 +26,17 @@ class _ReboGroup(TyperGroup):
 
     def invoke(self, ctx):  # type: ignore[override]
         try:
+            from typer._click.exceptions import UsageError   # newer typer ships its own click
+        except ImportError:  # pragma: no cover
+            from click.exceptions import UsageError
+
+        try:
             return super().invoke(ctx)
         except (SpecError, UserError, FileExistsError) as exc:
             typer.echo(f"rebo: error: {exc}", err=True)
+            raise typer.Exit(2) from None
+        except UsageError as exc:          # typer's own parsing: keep it to one line too
+            typer.echo(f"rebo: error: {exc.format_message()}".replace("\n", " "), err=True)
             raise typer.Exit(2) from None
 
 
@@ -58,6 +66,7 @@ def _root(
 
 # Command modules register themselves on import (each keeps its imports lazy).
 from . import pattern_cmds  # noqa: E402,F401
+from . import stiffness_cmds  # noqa: E402,F401
 
 
 def main() -> None:

@@ -99,8 +99,8 @@ def pattern(
     force: Annotated[bool, typer.Option("--force", help="Overwrite existing files.")] = False,
     preview: Annotated[bool, typer.Option("--preview", help="Also write a PNG preview per part.")] = False,
     perforate: Annotated[Optional[str], typer.Option("--perforate", help="Perforated scores CUT/BRIDGE mm, e.g. 2/1.")] = None,
-    kerf: Annotated[Optional[float], typer.Option("--kerf", help="Laser kerf, mm (cuts offset by kerf/2) [0].")] = None,
-    margin: Annotated[Optional[float], typer.Option("--margin", help="Blank border, mm [5].")] = None,
+    kerf: Annotated[Optional[float], typer.Option("--kerf", help="Laser kerf, mm (cuts offset by kerf/2) (default 0).")] = None,
+    margin: Annotated[Optional[float], typer.Option("--margin", help="Blank border, mm (default 5).")] = None,
     label: Annotated[bool, typer.Option("--label/--no-label", help="Engrave a spec label.")] = True,
     glue_marks: Annotated[bool, typer.Option("--glue-marks/--no-glue-marks", help="Mark the glue area.")] = True,
 ) -> None:

@@ -18,15 +18,15 @@ from ..errors import SpecError
 PresetOpt = Annotated[Optional[str], typer.Option("--preset", help="Built-in design (see `rebo presets`).")]
 SpecFileOpt = Annotated[Optional[Path], typer.Option("--spec", help="TOML spec file ([spring] or [outer]+[inner]).",
                                                      exists=False, dir_okay=False)]
-SidesOpt = Annotated[Optional[int], typer.Option("--sides", help="Polygon sides n_r [6].")]
-LayersOpt = Annotated[Optional[int], typer.Option("--layers", help="Bellows layers n_l [8].")]
-LayerHeightOpt = Annotated[Optional[float], typer.Option("--layer-height", help="Layer height dz, mm [10].")]
-ConeAngleOpt = Annotated[Optional[float], typer.Option("--cone-angle", help="Cone angle beta, degrees [45].")]
-BaseSideOpt = Annotated[Optional[float], typer.Option("--base-side", help="Larger polygon side, mm [20].")]
-TuckOpt = Annotated[Optional[float], typer.Option("--tuck", help="Tuck width b, mm [5].")]
-ThetaRuleOpt = Annotated[Optional[str], typer.Option("--theta-rule", help="exact (isometric) or paper [exact].")]
-ThicknessOpt = Annotated[Optional[float], typer.Option("--thickness", help="Sheet thickness, mm [0.2].")]
-GlueTabOpt = Annotated[Optional[float], typer.Option("--glue-tab", help="Glue tab width, mm [6].")]
+SidesOpt = Annotated[Optional[int], typer.Option("--sides", help="Polygon sides n_r (default 6).")]
+LayersOpt = Annotated[Optional[int], typer.Option("--layers", help="Bellows layers n_l (default 8).")]
+LayerHeightOpt = Annotated[Optional[float], typer.Option("--layer-height", help="Layer height dz, mm (default 10).")]
+ConeAngleOpt = Annotated[Optional[float], typer.Option("--cone-angle", help="Cone angle beta, degrees (default 45).")]
+BaseSideOpt = Annotated[Optional[float], typer.Option("--base-side", help="Larger polygon side, mm (default 20).")]
+TuckOpt = Annotated[Optional[float], typer.Option("--tuck", help="Tuck width b, mm (default 5).")]
+ThetaRuleOpt = Annotated[Optional[str], typer.Option("--theta-rule", help="exact (isometric) or paper (default exact).")]
+ThicknessOpt = Annotated[Optional[float], typer.Option("--thickness", help="Sheet thickness, mm (default 0.2).")]
+GlueTabOpt = Annotated[Optional[float], typer.Option("--glue-tab", help="Glue tab width, mm (default 6).")]
 
 FLAG_NAMES = {
     "n_sides": "--sides", "n_layers": "--layers", "layer_height": "--layer-height",
