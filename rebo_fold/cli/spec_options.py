@@ -16,7 +16,7 @@ import typer
 from ..errors import SpecError
 
 PresetOpt = Annotated[Optional[str], typer.Option("--preset", help="Built-in design (see `rebo presets`).")]
-SpecFileOpt = Annotated[Optional[Path], typer.Option("--spec", help="TOML spec file ([spring] or [outer]+[inner]).",
+SpecFileOpt = Annotated[Optional[Path], typer.Option("--spec", help="TOML spec file: a spring table, or outer and inner tables.",
                                                      exists=False, dir_okay=False)]
 SidesOpt = Annotated[Optional[int], typer.Option("--sides", help="Polygon sides n_r (default 6).")]
 LayersOpt = Annotated[Optional[int], typer.Option("--layers", help="Bellows layers n_l (default 8).")]

@@ -200,7 +200,8 @@ def build_drawing(pat: CreasePattern, profile: str | Profile = "laser",
     if opt.glue_marks and prof.has(Operation.GLUE):
         tab = pat.mask("tab_hinge")
         x0 = float(xy[pat.edges_vertices[tab]][:, :, 0].min())
-        x1, y0, y1 = x0 + pat.spec.glue_tab, float(xy[:, 1].min()), float(xy[:, 1].max())
+        own = xy[pat.vertices_rows >= 0, 1]          # the REBO's rows, not extensions such as mount tabs
+        x1, y0, y1 = x0 + pat.spec.glue_tab, float(own.min()), float(own.max())
         inset = min(0.5, pat.spec.glue_tab / 4.0)
         rect = np.array([[x0 + inset, y0 + inset], [x1 - inset, y0 + inset],
                          [x1 - inset, y1 - inset], [x0 + inset, y1 - inset]])

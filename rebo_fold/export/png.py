@@ -5,7 +5,7 @@ from __future__ import annotations
 import io
 from typing import Any
 
-from .drawing import DrawOptions, build_drawing
+from .drawing import Drawing, DrawOptions, build_drawing
 from .layers import Operation, profile as get_profile
 
 PREVIEW_COLOURS = {Operation.CUT: "#000000", Operation.MOUNTAIN: "#d62728", Operation.VALLEY: "#1f5fd6",
@@ -14,7 +14,8 @@ PREVIEW_COLOURS = {Operation.CUT: "#000000", Operation.MOUNTAIN: "#d62728", Oper
 
 def render_png(pattern, profile: str = "laser", options: DrawOptions | None = None,
                dpi: int = 110, **_: Any) -> bytes:
-    """A readable picture: red mountains, blue valleys, black cuts, orange glue area."""
+    """A readable picture of a crease pattern (or a ready Drawing): red mountains,
+    blue valleys, black cuts, orange glue area."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -22,7 +23,7 @@ def render_png(pattern, profile: str = "laser", options: DrawOptions | None = No
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
-    drawing = build_drawing(pattern, get_profile(profile), options)
+    drawing = pattern if isinstance(pattern, Drawing) else build_drawing(pattern, get_profile(profile), options)
     scale = 8.0 / max(drawing.width, drawing.height)       # inches per mm
     legend_h = 0.35
     fig_w, fig_h = drawing.width * scale, drawing.height * scale + legend_h

@@ -87,13 +87,16 @@ class OutputSet:
                                       f"({len(clash)} file(s) would be replaced)")
         for (rel, data, _), target in zip(self.files, paths):
             atomic_write(target, data)
-        manifest = {
+        atomic_write(paths[-1], dumps_json(self.manifest()))
+        return paths[-1]
+
+    def manifest(self, files: list[tuple[str, bytes, dict[str, Any]]] | None = None) -> dict[str, Any]:
+        """What ``manifest.json`` says of ``files`` (default: all of this run's)."""
+        return {
             "tool": "rebo_fold",
             "version": __version__,
             "command": self.command,
             "units": UNITS,
             **self.extra,
-            "files": [{"path": rel, **meta} for rel, _, meta in self.files],
+            "files": [{"path": rel, **meta} for rel, _, meta in (self.files if files is None else files)],
         }
-        atomic_write(paths[-1], dumps_json(manifest))
-        return paths[-1]
