@@ -1,0 +1,105 @@
+"""`rebo build` end to end: the bundle, its manifest, --force, --zip, byte identity, bad input."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import zipfile
+
+import pytest
+from typer.testing import CliRunner
+
+from rebo_fold.cli import app
+
+runner = CliRunner()
+
+PROJECT = """
+[project]
+name = "bench"
+
+[machine]
+bed = "hobby-495x279"
+gap = 2
+
+[materials.yupo]
+thickness = 0.2
+
+[[parts]]
+preset = "juggler"
+count = 2
+
+[[parts]]
+name = "spare"
+count = 1
+[parts.spec]
+cone_angle = 40
+
+[output]
+formats = ["svg", "dxf", "pdf"]
+"""
+
+
+def digest(folder):
+    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_build_preset_writes_a_bundle_and_a_byte_identical_zip(tmp_path):
+    out = tmp_path / "b"
+    res = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip"])
+    assert res.exit_code == 0, res.output
+    manifest = json.loads((out / "manifest.json").read_text())
+    formats = sorted(f["format"] for f in manifest["files"])
+    assert formats.count("svg") == formats.count("dxf") == manifest["materials"][0]["sheets"] >= 1
+    assert {"markdown", "zip"} <= set(formats) and "printed side" in manifest["printed_side"]
+    for f in manifest["files"]:
+        assert (out / f["path"]).is_file()
+    placed = [p for s in manifest["sheets"] for p in s["placements"]]
+    assert sorted({p["part"] for p in placed}) == ["juggler-inner", "juggler-outer"] and len(placed) == 6
+    with zipfile.ZipFile(out / "juggler.zip") as zf:
+        names = zf.namelist()
+        assert "juggler/manifest.json" in names and all(n.startswith("juggler/") for n in names)
+        assert {i.date_time for i in zf.infolist()} == {(1980, 1, 1, 0, 0, 0)}
+        assert zf.read("juggler/juggler-jobsheet.md") == (out / "juggler-jobsheet.md").read_bytes()
+    first = digest(out)
+    # a second run refuses to overwrite, then with --force writes the very same bytes
+    again = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip"])
+    assert again.exit_code == 2 and "--force" in again.output
+    forced = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip",
+                                 "--force"])
+    assert forced.exit_code == 0, forced.output
+    assert digest(out) == first
+
+
+def test_build_project_file_and_progress(tmp_path):
+    path = tmp_path / "job.toml"
+    path.write_text(PROJECT)
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["build", str(path), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    assert "rebo: build: nesting" in res.output and "material use" in res.output
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["machine"]["bed"] == "hobby-495x279" and manifest["machine"]["gap_mm"] == 2
+    assert any(f["path"].endswith("true-size.pdf") for f in manifest["files"])
+    assert not any("tiled" in f["path"] for f in manifest["files"])
+
+
+@pytest.mark.parametrize("text, flags, key", [
+    ("[[parts]]\npreset = 'juggler'\ncount = -1\n", [], "parts[0].count"),
+    ("[[parts]]\npreset = 'specimen-15'\n", [], "parts[0].cone_angle"),
+    ("[[parts]]\npreset = 'juggler'\n[machine]\nbed = 'a4'\nmargin = 60\n", [], "part juggler-outer"),
+    ("[[parts]]\npreset = 'juggler'\n[machine]\nbeds = 'a4'\n", [], "machine.beds"),
+    ("[[parts]\n", [], "project"),
+    ("[[parts]]\npreset = 'juggler'\n", ["--bed", "3x"], "--bed"),
+    ("[[parts]]\npreset = 'juggler'\n", ["--gap", "0"], "--gap"),
+    ("[[parts]]\npreset = 'juggler'\n", ["--preset", "juggler"], "--preset"),
+])
+def test_bad_project_is_one_line_exit_2_and_writes_nothing(tmp_path, text, flags, key):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    out = tmp_path / "never"
+    res = runner.invoke(app, ["build", str(path), "--out", str(out), *flags])
+    assert res.exit_code == 2, res.output
+    lines = [line for line in res.output.splitlines() if line.startswith("rebo: error:")]
+    assert len(lines) == 1 and lines[0].startswith(f"rebo: error: {key}"), res.output
+    assert not out.exists()
