@@ -19,15 +19,9 @@ from rebo_fold.fabrication.nesting import lower_bound, nest
 from rebo_fold.fabrication.parts import resolve_groups
 from rebo_fold.fabrication.project import project_from_dict
 from rebo_fold.fabrication.sheet import LABEL_BAND
+from timing import best_of
 
 
-def best_of(fn, repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def main() -> None:

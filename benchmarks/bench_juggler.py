@@ -8,16 +8,9 @@ of the juggling simulation in < 2 s.
 
 from __future__ import annotations
 
-import time
+from timing import timed
 
 
-def _best_of(fn, repeat: int = 3):
-    best, value = float("inf"), None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        value = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, value
 
 
 def main() -> None:
@@ -31,16 +24,16 @@ def main() -> None:
     simulate(model, 100.0, 2)                       # import scipy outside the timings
     rows = [
         ("workspace volume, Gauss-Legendre order 6", "< 0.5 s",
-         *_best_of(lambda: f"{volume_quadrature(params, 6):.4g} mm^3")),
+         *timed(lambda: f"{volume_quadrature(params, 6):.4g} mm^3")),
         ("workspace volume, Gauss-Legendre order 16", "< 0.5 s",
-         *_best_of(lambda: f"{volume_quadrature(params, 16):.4g} mm^3")),
+         *timed(lambda: f"{volume_quadrature(params, 16):.4g} mm^3")),
         ("workspace mesh volume, 32x32 per face", "-",
-         *_best_of(lambda: f"{boundary_mesh(params, 32).volume:.4g} mm^3")),
+         *timed(lambda: f"{boundary_mesh(params, 32).volume:.4g} mm^3")),
         ("1,000 bounces (shot-1kg, p_com 12.5 mm)", "< 2 s",
-         *_best_of(lambda: f"apex {simulate(model, 100.0, 1000).apexes[-1]:.4g} mm", repeat=1)),
-        ("fixed point + slope", "-", *_best_of(lambda: f"apex {fixed_point(model).apex:.4g} mm")),
+         *timed(lambda: f"apex {simulate(model, 100.0, 1000).apexes[-1]:.4g} mm", repeat=1)),
+        ("fixed point + slope", "-", *timed(lambda: f"apex {fixed_point(model).apex:.4g} mm")),
         ("basin sweep, 31 starts", "-",
-         *_best_of(lambda: f"{basin(model).converged.mean():.0%} converge", repeat=1)),
+         *timed(lambda: f"{basin(model).converged.mean():.0%} converge", repeat=1)),
     ]
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark':<{width}}  {'target':>8}  {'time_s':>8}  result")

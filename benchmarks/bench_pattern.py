@@ -16,15 +16,9 @@ from rebo_fold.export import render
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
+from timing import best_of
 
 
-def best_of(fn, repeat: int = 5) -> float:
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def three_formats(specs) -> None:

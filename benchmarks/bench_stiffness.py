@@ -18,15 +18,9 @@ import numpy as np
 
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness import design, predict, sweep
+from timing import best_of
 
 
-def best_of(fn, repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def million_candidates(n: int = 1_000_000) -> dict[str, np.ndarray]:
