@@ -19,6 +19,12 @@ REGISTRY: dict[str, tuple[str, str]] = {
     "dxf": ("rebo_fold.export.dxf", "render_dxf"),
     "fold": ("rebo_fold.export.fold", "render_fold"),
     "png": ("rebo_fold.export.png", "render_png"),
+    "stl": ("rebo_fold.export.mesh3d", "render_stl"),
+    "3mf": ("rebo_fold.export.mesh3d", "render_3mf"),
+    "obj": ("rebo_fold.export.mesh3d", "render_obj"),
+    "ply": ("rebo_fold.export.mesh3d", "render_ply"),
+    "glb": ("rebo_fold.export.mesh3d", "render_glb"),
+    "png3d": ("rebo_fold.export.mesh3d", "render_preview"),   # folded-state preview (a .png file)
 }
 
 

@@ -1,0 +1,198 @@
+"""3D exports of a folded REBO: STL, 3MF, OBJ, PLY (mm) and GLB (metres, +Y up).
+
+Every renderer takes what ``rebo_fold.fold3d`` makes: a ``FoldedRebo`` or
+``FoldedDouble`` (the zero-thickness rest-state mesh; ``solid=True``
+thickens it first, ``caps=True`` adds end plates) or a ``Solid``.  Units:
+
+* STL has no unit field: millimetres, said in the 80-byte header;
+* 3MF declares ``unit="millimeter"`` (written here with the standard library,
+  one object per layer, so no extra XML dependency is needed);
+* OBJ and PLY carry a comment saying millimetres;
+* GLB is metres with +Y up, as glTF requires, so a web viewer shows the
+  spring upright at true size: (x, y, z) mm -> (x, z, -y) / 1000.
+"""
+
+from __future__ import annotations
+
+import io
+import zipfile
+from typing import Any
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from .. import __version__
+
+GLB_SCALE = 1e-3                      # mm -> m
+Z_UP_TO_Y_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])   # rows: new x, y, z
+LAYER_COLOURS = {"outer": (214, 96, 77, 255), "inner": (67, 147, 195, 255), "single": (214, 96, 77, 255),
+                 "solid": (200, 200, 200, 255)}
+
+
+def _named_meshes(obj: Any, solid: bool = False, caps: bool = False) -> list[tuple[str, "Any"]]:
+    """(name, trimesh) pieces of what is to be written, mm."""
+    from ..fold3d.solid import Solid, solidify
+
+    if isinstance(obj, Solid):
+        return [("solid", obj.mesh)]
+    if solid or caps:
+        return [("solid", solidify(obj.layers, caps=caps).mesh)]
+    if hasattr(obj, "layers"):
+        return [(layer.part, layer.mesh) for layer in obj.layers]
+    return [("mesh", obj)]          # a bare trimesh
+
+
+def _one_mesh(obj: Any, solid: bool, caps: bool):
+    import trimesh
+
+    pieces = [m for _, m in _named_meshes(obj, solid, caps)]
+    return pieces[0] if len(pieces) == 1 else trimesh.util.concatenate(pieces)
+
+
+def render_stl(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> bytes:
+    """Binary STL in millimetres (the unit is stated in the header)."""
+    from trimesh.exchange.stl import export_stl
+
+    data = bytearray(export_stl(_one_mesh(obj, solid, caps)))
+    header = f"rebo_fold {__version__} binary STL, units: mm".encode()[:80]
+    data[:80] = header.ljust(80, b" ")
+    return bytes(data)
+
+
+def render_obj(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> bytes:
+    """Wavefront OBJ in millimetres (stated in the header comment)."""
+    from trimesh.exchange.obj import export_obj
+
+    text = export_obj(_one_mesh(obj, solid, caps), include_normals=False, include_color=False,
+                      include_texture=False, header=f"rebo_fold {__version__}; units: mm")
+    return text.encode()
+
+
+def render_ply(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> bytes:
+    """Binary PLY in millimetres (stated in a header comment)."""
+    from trimesh.exchange.ply import export_ply
+
+    data = export_ply(_one_mesh(obj, solid, caps), encoding="binary", include_attributes=False)
+    first = data.index(b"\n") + 1        # after "ply"
+    return data[:first] + f"comment rebo_fold {__version__}; units: mm\n".encode() + data[first:]
+
+
+def render_3mf(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> bytes:
+    """3MF core-spec package, ``unit="millimeter"``, one object per layer."""
+    pieces = _named_meshes(obj, solid, caps)
+    objects, items = [], []
+    for oid, (name, mesh) in enumerate(pieces, start=1):
+        v = np.asarray(mesh.vertices, dtype=float)
+        f = np.asarray(mesh.faces, dtype=np.int64)
+        verts = "".join(f'<vertex x="{x:.6f}" y="{y:.6f}" z="{z:.6f}"/>' for x, y, z in v.tolist())
+        tris = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in f.tolist())
+        objects.append(f'<object id="{oid}" name={quoteattr(name)} type="model"><mesh><vertices>{verts}'
+                       f'</vertices><triangles>{tris}</triangles></mesh></object>')
+        items.append(f'<item objectid="{oid}"/>')
+    model = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+             '<model unit="millimeter" xml:lang="en-US" '
+             'xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">'
+             f'<metadata name="Application">rebo_fold {__version__}</metadata>'
+             f'<resources>{"".join(objects)}</resources><build>{"".join(items)}</build></model>')
+    content_types = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+                     '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+                     '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+                     '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
+                     '</Types>')
+    rels = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+            '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
+            'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>')
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+        # fixed timestamps keep the bytes reproducible
+        for name, text in (("[Content_Types].xml", content_types), ("_rels/.rels", rels),
+                           ("3D/3dmodel.model", model)):
+            z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), text)
+    return buf.getvalue()
+
+
+def render_glb(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> bytes:
+    """Binary glTF: metres, +Y up; one coloured node per layer."""
+    import trimesh
+
+    scene = trimesh.Scene()
+    for name, mesh in _named_meshes(obj, solid, caps):
+        m = trimesh.Trimesh(np.asarray(mesh.vertices) @ Z_UP_TO_Y_UP.T * GLB_SCALE, mesh.faces, process=False)
+        m.visual = trimesh.visual.ColorVisuals(m, face_colors=LAYER_COLOURS.get(name, (180, 180, 180, 255)))
+        scene.add_geometry(m, node_name=name, geom_name=name)
+    scene.metadata.update({"units": "m", "up": "+Y", "source_units": "mm", "generator": f"rebo_fold {__version__}"})
+    return trimesh.exchange.gltf.export_glb(scene)
+
+
+def render_preview(obj: Any, **options: Any) -> bytes:
+    """PNG preview of the folded state (several views); see ``fold3d.preview``."""
+    from ..fold3d.preview import render_png
+
+    return render_png(obj, **options)
+
+
+# For the manifest: what each format's numbers mean.
+FORMAT_UNITS = {"stl": "mm", "3mf": "mm", "obj": "mm", "ply": "mm", "glb": "m (+Y up)", "fold": "mm",
+                "png3d": None}
+
+
+MESH_FORMATS = ("stl", "3mf", "obj", "ply", "glb")
+FOLD3D_FORMATS = MESH_FORMATS + ("fold",)
+
+
+def _file_meta(fmt: str) -> dict[str, Any]:
+    if fmt == "glb":
+        return {"units": "m", "up": "+Y", "note": "glTF: metres, +Y up (converted from mm, z-up)"}
+    return {"units": "mm"}
+
+
+def fold_outputs(design: Any, *, part: str = "both", formats: tuple[str, ...] = FOLD3D_FORMATS,
+                 solid: bool = True, caps: bool = False, preview: bool = True, stem: str = "rebo",
+                 command: str = "fold"):
+    """Every file of ``rebo fold`` in memory: (OutputSet, {item: measurements}).
+
+    Items are the requested layers and, for both layers of a double design, the
+    ``assembly``.  Per item: the rest-state mesh in each mesh format
+    (``STEM-ITEM.EXT``), the thickened solid (``STEM-ITEM-solid.EXT``), the FOLD
+    file with the folded frame (``STEM-ITEM-folded.fold``, layers only: one FOLD
+    file holds one crease pattern) and a preview (``STEM-ITEM-folded.png``).
+    """
+    from ..fold3d import fold, measurements, solidify
+    from ..pattern.double import DoubleSpec, design_parts
+    from ..pattern.layout import PRINTED_SIDE_NOTE
+    from . import render
+    from .writer import OutputSet
+
+    wanted = design_parts(design, part)              # validates --part against the design
+    folded = fold(design)
+    if isinstance(design, DoubleSpec):
+        items = [(name, getattr(folded, name)) for name in wanted]
+        if len(wanted) == 2:
+            items.append(("assembly", folded))
+    else:
+        items = [("single", folded)]
+    out = OutputSet(command)
+    report: dict[str, dict[str, Any]] = {}
+    for name, obj in items:
+        spec = obj.spec.to_dict()
+        meta = {"part": name, "spec": spec}
+        body = solidify(obj.layers, caps=caps) if solid else None
+        for fmt in formats:
+            if fmt == "fold":
+                if name != "assembly":
+                    out.add(f"{stem}-{name}-folded.fold", render(obj, "fold"), format="fold", profile="folded",
+                            **meta, units="mm")
+                continue
+            out.add(f"{stem}-{name}.{fmt}", render(obj, fmt), format=fmt, profile="mesh", **meta, **_file_meta(fmt))
+            if body is not None:
+                out.add(f"{stem}-{name}-solid.{fmt}", render(body, fmt), format=fmt,
+                        profile="solid-caps" if caps else "solid", **meta, **_file_meta(fmt))
+        if preview:
+            out.add(f"{stem}-{name}-folded.png", render(obj, "png3d"), format="png", profile="preview",
+                    **meta, units=None)
+        report[name] = measurements(obj, body)
+    out.extra["printed_side"] = PRINTED_SIDE_NOTE
+    out.extra["frame"] = "z = tube axis from the first layer boundary (z = 0); printed side outside"
+    out.extra["measurements"] = report
+    return out, report
