@@ -67,6 +67,7 @@ def _root(
 # Command modules register themselves on import (each keeps its imports lazy).
 from . import pattern_cmds  # noqa: E402,F401
 from . import build_cmds  # noqa: E402,F401
+from . import robot_cmds  # noqa: E402,F401
 from . import fold_cmds  # noqa: E402,F401
 from . import juggler_cmds  # noqa: E402,F401
 from . import stiffness_cmds  # noqa: E402,F401

@@ -1,0 +1,195 @@
+"""Plates re-read from DXF and SVG: holes on the spring axes, slots on the tabs' hinges,
+true circles and arcs, cut order, and refusals for robots that cannot be built."""
+
+from __future__ import annotations
+
+import io
+import math
+import re
+import xml.etree.ElementTree as ET
+
+import ezdxf
+import numpy as np
+import pytest
+from ezdxf import path as dxfpath
+from shapely.geometry import Point, Polygon
+
+from rebo_fold.assembly.checks import require, robot_checks
+from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
+from rebo_fold.assembly.robot import MotorMount, PlateSpec, RobotSpec
+from rebo_fold.errors import SpecError
+from rebo_fold.export.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+from rebo_fold.pattern.mount_tabs import MountTabs, tab_hinges
+
+NS = "{http://www.w3.org/2000/svg}"
+ROBOTS = [RobotSpec(), RobotSpec().replace(params=RobotSpec().params.__class__(d=45.0),
+                                           plate=PlateSpec(thickness=4.0, slot_clearance=0.2))]
+
+
+def expected_slots(robot: RobotSpec, end: str) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
+    """Slot centre, direction, length, width computed straight from the tabbed patterns."""
+    out = []
+    for angle, pos in zip(robot.leg_angles(), robot.leg_positions()):
+        a = math.radians(angle)
+        rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        for pat in tabbed_patterns(robot).values():
+            for h in tab_hinges(pat):
+                if h.end == end:
+                    out.append((pos + rot @ h.centre[:2], rot @ h.direction[:2],
+                                robot.tabs.width + robot.plate.slot_clearance,
+                                2 * pat.spec.thickness + robot.plate.slot_clearance))
+    return out
+
+
+def read_dxf(data: bytes):
+    doc = ezdxf.read(io.StringIO(data.decode()))
+    auditor = doc.audit()
+    assert not auditor.has_errors and not auditor.fixes
+    assert doc.header["$INSUNITS"] == 4
+    return doc, list(doc.modelspace())
+
+
+@pytest.mark.parametrize("robot", ROBOTS, ids=["default", "d45-t4"])
+@pytest.mark.parametrize("name", ["bottom", "top"])
+def test_dxf_holes_and_slots_match_the_springs(robot, name):
+    layout = plate_layout(robot, name)
+    drawing = plate_drawing(layout)
+    origin = np.asarray(drawing.origin)
+    doc, ents = read_dxf(render_plate_dxf(drawing))
+    legs = robot.leg_positions() + origin
+    circles = [e for e in ents if e.dxftype() == "CIRCLE" and e.dxf.layer == "CUT"]
+    centres = np.array([(c.dxf.center.x, c.dxf.center.y) for c in circles])
+    radii = np.array([c.dxf.radius for c in circles])
+    # a tendon hole on every spring axis
+    for p in legs:
+        hit = np.linalg.norm(centres - p, axis=1) < 1e-6
+        assert hit.sum() == 1 and radii[hit][0] == pytest.approx(robot.plate.tendon_hole / 2)
+    # slots: closed 4-vertex polylines, one per tab, where the tab's hinge is
+    slots = [e for e in ents if e.dxftype() == "LWPOLYLINE" and e.dxf.layer == "CUT" and len(e) == 4]
+    want = expected_slots(robot, name)
+    assert len(slots) == len(want) == 3 * 2 * robot.tabs.count
+    got = [np.array([p[:2] for p in s.get_points()]) for s in slots]
+    for centre, direction, length, width in want:
+        match = [g for g in got if np.linalg.norm(g.mean(axis=0) - (centre + origin)) < 1e-6]
+        assert len(match) == 1
+        g = match[0]
+        sides = sorted(np.linalg.norm(np.roll(g, -1, axis=0) - g, axis=1))
+        assert sides[0] == pytest.approx(width, abs=1e-6) and sides[-1] == pytest.approx(length, abs=1e-6)
+        long_side = g[1] - g[0] if np.linalg.norm(g[1] - g[0]) > width + 1e-6 else g[2] - g[1]
+        assert abs(abs(long_side @ direction) / np.linalg.norm(long_side) - 1) < 1e-9
+        assert length - robot.tabs.width == pytest.approx(robot.plate.slot_clearance)
+    # plate-specific features
+    motor = [c for c, r in zip(centres, radii) if r == pytest.approx(robot.motor.hole_diameter / 2)]
+    engraved = [e for e in ents if e.dxftype() == "CIRCLE" and e.dxf.layer == "ENGRAVE"]
+    if name == "bottom":
+        assert len(motor) == 3 * robot.motor.holes and not engraved
+        r_s = robot.spring_outer_radius
+        for c in motor:          # screw heads stay off every spring's footprint
+            assert np.linalg.norm(legs - c, axis=1).min() >= r_s + robot.motor.head_diameter / 2
+    else:
+        assert len(engraved) == 1 and engraved[0].dxf.radius == pytest.approx(robot.sensor.diameter / 2)
+        assert np.allclose((engraved[0].dxf.center.x, engraved[0].dxf.center.y), origin)
+        wire = [c for c, r in zip(centres, radii) if r == pytest.approx(robot.sensor.wire_hole / 2)]
+        assert len(wire) == 1 and np.linalg.norm(wire[0] - origin) > robot.sensor.diameter / 2
+
+
+@pytest.mark.parametrize("name", ["bottom", "top"])
+def test_dxf_outline_is_three_true_arcs_round_the_springs_and_cut_last(name):
+    robot = RobotSpec()
+    layout = plate_layout(robot, name)
+    drawing = plate_drawing(layout)
+    origin = np.asarray(drawing.origin)
+    _, ents = read_dxf(render_plate_dxf(drawing))
+    outline = ents[-1]
+    assert outline.dxftype() == "LWPOLYLINE" and outline.closed and outline.dxf.layer == "CUT"
+    arcs = [e for e in outline.virtual_entities() if e.dxftype() == "ARC"]
+    assert len(arcs) == 3
+    for arc in arcs:
+        centre = np.array([arc.dxf.center.x, arc.dxf.center.y]) - origin
+        assert np.linalg.norm(robot.leg_positions() - centre, axis=1).min() < 1e-6
+        assert arc.dxf.radius == pytest.approx(layout.corner_radius, abs=1e-6)
+    assert layout.corner_radius >= robot.spring_outer_radius + robot.plate.edge_margin
+    flat = Polygon(np.asarray(list(dxfpath.make_path(outline).flattening(0.001)))[:, :2])
+    exact = Polygon(layout.corners).buffer(layout.corner_radius, quad_segs=256).area
+    assert flat.area == pytest.approx(exact, rel=1e-4)
+    # every spring footprint lies inside the plate
+    for p in robot.leg_positions() + origin:
+        assert flat.contains(Point(p).buffer(robot.spring_outer_radius))
+    # cut order: engraving, inner cuts, outline last
+    layers = [e.dxf.layer for e in ents]
+    assert layers.index("CUT") > max(i for i, lay in enumerate(layers) if lay == "ENGRAVE")
+
+
+def svg_arc_centre(p, q, r, large, sweep):
+    """Centre of an SVG arc (rx = ry = r, no rotation), per SVG 1.1 appendix F.6.5."""
+    x1, y1 = (p - q) / 2
+    k = math.sqrt(max(r * r - x1 * x1 - y1 * y1, 0.0) / (x1 * x1 + y1 * y1))
+    sign = 1.0 if large != sweep else -1.0
+    return np.array([sign * k * y1, -sign * k * x1]) + (p + q) / 2
+
+
+@pytest.mark.parametrize("name", ["bottom", "top"])
+def test_svg_true_size_circles_and_arc_outline(name):
+    robot = RobotSpec()
+    layout = plate_layout(robot, name)
+    drawing = plate_drawing(layout)
+    root = ET.fromstring(render_plate_svg(drawing))
+    w, h = (float(root.get(k).removesuffix("mm")) for k in ("width", "height"))
+    assert root.get("viewBox") == f"0 0 {root.get('width')[:-2]} {root.get('height')[:-2]}"
+    assert w == pytest.approx(drawing.width) and h == pytest.approx(drawing.height)
+    to_svg = lambda p: np.array([p[0], h - p[1]])            # noqa: E731
+    circles = root.findall(f".//{NS}circle")
+    centres = {c.get("id"): np.array([float(c.get("cx")), float(c.get("cy"))]) for c in circles}
+    for i, p in enumerate(robot.leg_positions() + drawing.origin, 1):
+        np.testing.assert_allclose(centres[f"tendon-{i}"], to_svg(p), atol=1e-6)
+    for c in circles:
+        assert c.get("fill") == "none" and c.get("stroke") and c.get("transform") is None
+    red = [c for c in circles if c.get("stroke") == "#FF0000"]
+    assert len(red) == len([x for x in layout.holes if not x.engrave])
+    outline = root.find(f".//{NS}path[@id='outline']")
+    d = outline.get("d")
+    assert d.endswith("Z") and d.count("A") == 3
+    nums = lambda s: [float(v) for v in s.split()]           # noqa: E731
+    cmds = re.findall(r"([MLA])([^MLAZ]*)", d)
+    cur = None
+    legs_svg = [to_svg(p) for p in robot.leg_positions() + drawing.origin]
+    for cmd, args in cmds:
+        v = nums(args)
+        if cmd == "A":
+            r, _, _, large, sweep, x, y = v
+            centre = svg_arc_centre(cur, np.array([x, y]), r, int(large), int(sweep))
+            assert min(np.linalg.norm(centre - q) for q in legs_svg) < 1e-4
+            cur = np.array([x, y])
+        else:
+            cur = np.array(v[-2:])
+    slots = [p for p in root.findall(f".//{NS}path") if (p.get("id") or "").startswith("slot-")]
+    assert len(slots) == 3 * 2 * robot.tabs.count
+
+
+def test_default_robot_passes_every_check():
+    checks = robot_checks(RobotSpec())
+    assert checks and all(c.ok for c in checks), [c for c in checks if not c.ok]
+    require(checks)
+
+
+@pytest.mark.parametrize("robot,parameter", [
+    (lambda: RobotSpec().replace(params=RobotSpec().params.__class__(d=22.0)), "d"),
+    (lambda: RobotSpec(motor=MotorMount(offset=20.0)), "motor.offset"),
+    (lambda: RobotSpec(tabs=MountTabs(length=3.0)), "tabs.length"),
+    (lambda: RobotSpec(plate=PlateSpec(tendon_hole=14.0)), "plate.tendon_hole"),
+])
+def test_robots_that_cannot_be_built_are_refused(robot, parameter):
+    with pytest.raises(SpecError) as err:
+        require(robot_checks(robot()))
+    assert err.value.parameter == parameter
+
+
+def test_kerf_shrinks_holes_and_grows_the_outline():
+    robot = RobotSpec(plate=PlateSpec(kerf=0.2))
+    layout = plate_layout(robot, "bottom")
+    drawing = plate_drawing(layout, kerf=0.2)
+    tendon = next(c for c in drawing.circles if c.name == "tendon-1")
+    assert tendon.radius == pytest.approx(robot.plate.tendon_hole / 2 - 0.1)
+    outline = next(lp for lp in drawing.loops if lp.role == "outline")
+    r = np.linalg.norm(outline.points[0] - (np.asarray(drawing.origin) + layout.corners[0]))
+    assert r == pytest.approx(layout.corner_radius + 0.1)
