@@ -14,10 +14,35 @@ from rebo_fold.pattern.spec import ReboSpec
 
 def test_juggler_nests_with_the_expected_clearance():
     d = preset("juggler")
-    # the layer boundaries bind: apothem difference of 20 and 19 mm hexagons, (20 - 19) cos 30 deg
-    assert d.clearance == pytest.approx(math.cos(math.pi / 6), abs=1e-9)
+    # the layer boundaries bind: apothem difference of 20 and 19 mm hexagons, (20 - 19) cos 30 deg,
+    # horizontally; normal to the outer's 45 deg faces that is sin 45 deg of it
     prof = clearance_profile(d.outer, d.inner)
-    assert prof["waist"] > prof["boundary"] > d.required_clearance == pytest.approx(0.4)
+    assert prof["boundary"] == pytest.approx(math.cos(math.pi / 6), abs=1e-9) and prof["waist"] > prof["boundary"]
+    assert d.clearance == pytest.approx(math.cos(math.pi / 6) * math.sin(math.pi / 4), abs=1e-9)
+    assert d.clearance > d.required_clearance == pytest.approx(0.4)
+
+
+def test_clearance_is_a_lower_bound_on_the_3d_gap():
+    # brute force: distance from the inner sheet's key points to a dense sampling of the outer faces
+    import numpy as np
+
+    from rebo_fold.pattern.layout import build_pattern
+
+    for outer, inner in [(ReboSpec(), ReboSpec(cone_angle=25, base_side=19, tuck=0)),
+                         (ReboSpec(cone_angle=30, tuck=0), ReboSpec(cone_angle=30, base_side=14.5, tuck=0))]:
+        po, pi = build_pattern(outer.replace(n_layers=2)), build_pattern(inner.replace(n_layers=2))
+        xo, xi = po.rest_coords(), pi.rest_coords()
+        pts = []
+        for f in po.faces_vertices:                  # sample every outer face finely
+            p = xo[list(f)]
+            u, v = np.meshgrid(np.linspace(0, 1, 25), np.linspace(0, 1, 25))
+            if len(f) == 4:
+                q = ((1 - u) * (1 - v))[..., None] * p[0] + (u * (1 - v))[..., None] * p[1] \
+                    + (u * v)[..., None] * p[2] + ((1 - u) * v)[..., None] * p[3]
+                pts.append(q.reshape(-1, 3))
+        cloud = np.vstack(pts)
+        near = min(np.linalg.norm(cloud - x, axis=1).min() for x in xi)
+        assert near >= clearance(outer, inner) - 1e-9
 
 
 def test_reading_a_cannot_nest():
@@ -31,8 +56,8 @@ def test_reading_a_cannot_nest():
 
 
 def test_nesting_fixes_are_the_smallest_changes():
-    outer = ReboSpec(cone_angle=45, base_side=19.5, tuck=5)
-    inner = ReboSpec(cone_angle=25, base_side=19, tuck=2)
+    outer = ReboSpec(cone_angle=45, base_side=20, tuck=5)
+    inner = ReboSpec(cone_angle=25, base_side=19, tuck=1)
     fixes = {(f.layer, f.parameter): f.value for f in nesting_fixes(outer, inner)}
     assert set(fixes) == {("outer", "base_side"), ("inner", "base_side"), ("inner", "tuck")}
     DoubleSpec(outer.replace(base_side=fixes["outer", "base_side"]), inner)

@@ -14,7 +14,7 @@ from rebo_fold.fold3d import FoldedDouble, FoldedRebo, check_self_contacts, fold
 from rebo_fold.fold3d.contact import crossings, mesh_clearance, self_contacts
 from rebo_fold.fold3d.double import contact_gap
 from rebo_fold.fold3d.mesh import intended_ply_pairs, strain_note
-from rebo_fold.pattern.double import DoubleSpec, clearance
+from rebo_fold.pattern.double import DoubleSpec, clearance, clearance_profile
 from rebo_fold.pattern.layout import CLASSES, fold_angles
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
@@ -118,12 +118,15 @@ def test_juggler_layers_nest_in_3d(juggler):
     gap = juggler.clearance3d
     assert not gap.crosses
     assert gap.distance >= contact_gap(juggler.outer.spec, juggler.inner.spec)
-    # the horizontal clearance (pattern.double) bounds the true gap from above; here the
-    # closest approach is an inner corner against an outer face tilted at beta = 45 deg
-    horizontal = clearance(juggler.outer.spec, juggler.inner.spec)
-    assert juggler.clearance_horizontal == pytest.approx(horizontal)
-    assert gap.distance <= horizontal + 1e-9
+    # pattern.double's clearance bounds the true gap from below and the horizontal gap from
+    # above; here the closest approach is an inner corner against an outer face tilted at 45 deg,
+    # where the bound is exact
+    bound = clearance(juggler.outer.spec, juggler.inner.spec)
+    horizontal = min(clearance_profile(juggler.outer.spec, juggler.inner.spec).values())
+    assert juggler.clearance_bound == pytest.approx(bound)
+    assert bound - 1e-9 <= gap.distance <= horizontal + 1e-9
     assert gap.distance == pytest.approx(horizontal * math.sin(math.radians(45.0)), rel=1e-6)
+    assert gap.distance == pytest.approx(bound, rel=1e-6)
     # no vertex of one sheet is closer to the other's vertices than the reported gap
     a, b = juggler.outer.coords3d, juggler.inner.coords3d
     nearest = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2).min()
@@ -147,14 +150,18 @@ def test_non_nesting_pair_is_refused_with_fixes():
     assert "collides" in str(err3d.value) and "base_side" in str(err3d.value.feasible)
 
 
-def test_pair_that_passes_the_horizontal_test_is_still_checked_in_3d():
-    # sloped faces: the horizontal gap overstates the true one (here 0.433 mm vs 0.327 mm)
+def test_true_gap_lies_between_the_bound_and_the_horizontal_gap():
+    # sloped faces: the horizontal gap (0.433 mm) overstates the true one (0.327 mm), which
+    # pattern.double's bound (0.217 mm) does not; DoubleSpec refuses the pair, fold_pair
+    # still folds it because the thick sheets do not overlap
     outer = ReboSpec(cone_angle=30, base_side=20, tuck=0, n_layers=2, glue_tab=3)
     inner = ReboSpec(cone_angle=30, base_side=14.5, tuck=0, n_layers=2, glue_tab=3)
-    double = DoubleSpec(outer=outer, inner=inner)       # accepted on the horizontal criterion
-    folded = fold(double)
-    assert folded.clearance_horizontal >= double.required_clearance
-    assert contact_gap(outer, inner) < folded.clearance3d.distance < 0.8 * folded.clearance_horizontal
+    with pytest.raises(SpecError):
+        DoubleSpec(outer=outer, inner=inner)
+    folded = fold_pair(outer, inner)
+    horizontal = min(clearance_profile(outer, inner).values())
+    assert folded.clearance_bound < folded.clearance3d.distance < 0.8 * horizontal
+    assert contact_gap(outer, inner) < folded.clearance3d.distance
 
 
 def test_mesh_clearance_of_separate_sheets():

@@ -117,6 +117,6 @@ def test_measurements_of_the_juggler(juggler):
     # the sheet alone is lighter than the paper's 16 g (tape and mounting tabs are not counted)
     assert 0.4 * PAPER_DOUBLE_REBO_MASS_G < m["mass_g"] < PAPER_DOUBLE_REBO_MASS_G
     assert m["solid_volume_mm3"] == pytest.approx(solid.volume)
-    assert m["clearance_3d_mm"] < m["clearance_horizontal_mm"]
+    assert m["clearance_3d_mm"] >= m["clearance_bound_mm"] - 1e-9
     single = measurements(juggler.outer)
     assert "solid_volume_mm3" not in single and single["part"] == "outer"

@@ -65,8 +65,8 @@ def test_a_single_layer_when_one_can():
 
 
 def test_singles_rank_before_pairs_when_both_reach():
-    # 685 N/m: the 45 deg single (679) and the softest nesting pairs (~691) are both within 2 %
-    kinds = [d.kind for d in design(685.0).designs]
+    # 693 N/m within 3 %: the 45 deg single (679) and the softest nesting pair (708) both reach
+    kinds = [d.kind for d in design(693.0, tolerance=0.03).designs]
     assert "single" in kinds and "double" in kinds
     assert kinds == sorted(kinds, key=lambda k: k != "single")
 

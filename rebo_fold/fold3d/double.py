@@ -1,12 +1,11 @@
 """Two concentric folded layers and the true 3D clearance between them.
 
 ``rest_state`` already puts both tubes on one axis with the same layer phase.
-``pattern.double.clearance`` measures the gap in horizontal sections; here
-we measure the exact 3D distance between the two folded mid-surfaces
-(every vertex-triangle and edge-edge pair near each other), which is what
-decides whether the sheets touch.  Sloped faces make the 3D gap smaller than
-the horizontal one (roughly by the sine of the cone angle), so both are
-reported.  A pair collides when the mid-surfaces come closer than half of
+``pattern.double.clearance`` is a lower bound on the gap from horizontal
+sections (exact where the layer boundaries bind); here we measure the exact
+3D distance between the two folded mid-surfaces (every vertex-triangle and
+edge-edge pair near each other), which is what decides whether the sheets
+touch.  Both are reported.  A pair collides when the mid-surfaces come closer than half of
 each sheet's thickness (the solid sheets would overlap) or cross; that is
 refused with the same fixes ``DoubleSpec`` suggests.
 """
@@ -18,7 +17,7 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 from ..errors import SpecError
-from ..pattern.double import DoubleSpec, clearance, nesting_fixes, required_clearance
+from ..pattern.double import DoubleSpec, clearance, clearance_profile, nesting_fixes, required_clearance
 from ..pattern.spec import ReboSpec
 from .contact import Clearance, mesh_clearance
 from .mesh import FoldedRebo, fold_layer
@@ -39,7 +38,7 @@ class FoldedDouble:
     outer: FoldedRebo
     inner: FoldedRebo
     clearance3d: Clearance        # exact 3D distance between the mid-surfaces
-    clearance_horizontal: float   # pattern.double.clearance (horizontal sections)
+    clearance_bound: float        # pattern.double.clearance: lower bound from horizontal sections
 
     part = "assembly"
 
@@ -68,12 +67,13 @@ def fold_pair(outer: ReboSpec, inner: ReboSpec) -> FoldedDouble:
     """Fold two layers and verify in 3D that they nest; SpecError if they collide.
 
     Takes the two specs directly, so it also checks pairs that ``DoubleSpec``
-    would refuse on its horizontal criterion.
+    would refuse on its (conservative) section criterion.
     """
     fo, fi = fold_layer(outer, "outer"), fold_layer(inner, "inner")
-    horizontal = clearance(outer, inner)
+    bound = clearance(outer, inner)
     need = contact_gap(outer, inner)
-    # the 3D gap never exceeds the horizontal one, so searching a little past it finds the minimum
+    # the 3D gap never exceeds the smallest horizontal one, so searching a little past it finds the minimum
+    horizontal = min(clearance_profile(outer, inner).values())
     search = max(horizontal, required_clearance(outer, inner)) + 0.1
     gap = mesh_clearance(fo.coords3d[fo.triangles], fi.coords3d[fi.triangles], search)
     if gap.crosses or gap.distance < need:
@@ -81,8 +81,8 @@ def fold_pair(outer: ReboSpec, inner: ReboSpec) -> FoldedDouble:
         hint = " or ".join(str(f) for f in fixes) if fixes else None
         what = "the sheets cross" if gap.crosses else f"3D clearance {gap.distance:.3f} mm"
         raise SpecError("inner", f"collides with outer when folded: {what} (need >= {need:.3f} mm between "
-                        f"mid-surfaces, half of each sheet; horizontal clearance {horizontal:.3f} mm)", hint)
-    return FoldedDouble(outer=fo, inner=fi, clearance3d=gap, clearance_horizontal=horizontal)
+                        f"mid-surfaces, half of each sheet; horizontal gap {horizontal:.3f} mm)", hint)
+    return FoldedDouble(outer=fo, inner=fi, clearance3d=gap, clearance_bound=bound)
 
 
 def fold_double(design: DoubleSpec) -> FoldedDouble:

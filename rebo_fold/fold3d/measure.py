@@ -45,7 +45,7 @@ def measurements(folded, solid=None, areal_density: float = AREAL_DENSITY_G_M2) 
     if folded.part == "assembly":
         out["paper_mass_g"] = PAPER_DOUBLE_REBO_MASS_G
         out["clearance_3d_mm"] = folded.clearance3d.distance
-        out["clearance_horizontal_mm"] = folded.clearance_horizontal
+        out["clearance_bound_mm"] = folded.clearance_bound
     if solid is not None:
         out["solid_volume_mm3"] = solid.volume
         out["sheet_volume_mm3"] = solid.expected_volume

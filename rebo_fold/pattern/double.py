@@ -6,11 +6,15 @@ corner fins stand outward (they lie in the plane of their face, beyond the
 corner), so what can touch is the inner tube's sheet, fins included, against
 the outer tube's faces.
 
-Clearance is measured in horizontal sections between the sheets' mid-surfaces.
+Clearance is computed in horizontal sections between the sheets' mid-surfaces.
 Within one half-layer every point of both sheets moves linearly with height,
-so the smallest clearance is reached on a layer boundary or a waist: checking
-those two sections is exact, not sampled.  A pair nests when the clearance is
-at least half of each sheet plus one sheet thickness of free gap.
+so the smallest horizontal gap ``g`` is reached on a layer boundary or a
+waist: checking those two sections is exact, not sampled.  The outer tube's
+section shrinks or grows by at most ``cot(beta_outer)`` per unit of height,
+so no point of the outer sheet is closer than ``g * sin(beta_outer)`` in 3D:
+that is the clearance reported and checked (it is the exact 3D gap where the
+layer boundaries bind, as for the juggler).  A pair nests when the clearance
+is at least half of each sheet plus one sheet thickness of free gap.
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ def required_clearance(outer: ReboSpec, inner: ReboSpec) -> float:
 
 
 def clearance_profile(outer: ReboSpec, inner: ReboSpec) -> dict[str, float]:
-    """Smallest mid-surface clearance (mm) at the layer boundaries and at the waists."""
+    """Smallest horizontal mid-surface gap (mm) at the layer boundaries and at the waists."""
     n = inner.n_sides
     _, _, normal = corner_frames(n)
     slots = np.arange(2 * n + 2)
@@ -50,7 +54,8 @@ def clearance_profile(outer: ReboSpec, inner: ReboSpec) -> dict[str, float]:
 
 
 def clearance(outer: ReboSpec, inner: ReboSpec) -> float:
-    return min(clearance_profile(outer, inner).values())
+    """Lower bound on the 3D gap between the mid-surfaces (mm); negative if they cross."""
+    return min(clearance_profile(outer, inner).values()) * math.sin(outer.geometry.beta)
 
 
 def _nests(outer: ReboSpec, inner: ReboSpec) -> bool:
@@ -129,7 +134,7 @@ class DoubleSpec:
 
     @property
     def clearance(self) -> float:
-        """Smallest horizontal mid-surface clearance between the tubes (mm)."""
+        """Lower bound on the 3D mid-surface gap between the tubes (mm), see the module doc."""
         return clearance(self.outer, self.inner)
 
     @property

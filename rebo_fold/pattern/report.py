@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .double import DoubleSpec
+from .double import DoubleSpec, clearance_profile
 from .geometry import theta_exact, theta_paper
 from .layout import PRINTED_SIDE_NOTE, build_pattern
 from .spec import ReboSpec
@@ -50,7 +50,9 @@ def design_report(design: ReboSpec | DoubleSpec) -> dict[str, Any]:
             "kind": "double",
             "outer": spec_report(design.outer),
             "inner": spec_report(design.inner),
-            "nesting": {"clearance_mm": design.clearance, "required_mm": design.required_clearance},
+            "nesting": {"clearance_mm": design.clearance, "required_mm": design.required_clearance,
+                        **{f"horizontal_gap_{k}_mm": v
+                           for k, v in clearance_profile(design.outer, design.inner).items()}},
         }
     return {"kind": "single", "single": spec_report(design)}
 

@@ -40,7 +40,7 @@ from .curve import force_stroke
 from .model import PAPER_LAW, REFUSED, StiffnessModel, predict
 
 TOLERANCE = 0.02         # relative error still counted as reaching the target
-FIT_ALLOWANCE = 0.4      # mm of free gap beyond the helper's required clearance, for hand folding
+FIT_ALLOWANCE = 0.2      # mm beyond the required clearance, for hand folding; the paper's 19-in-20 mm pair passes
 GRID_STEP = 1.0          # deg
 DEDUP_DEG = 0.5          # candidates whose angles all lie this close are one design
 
