@@ -82,9 +82,3 @@ def resolve(preset: str | None, spec_file: Path | None, changes: dict[str, Any])
         return DoubleSpec(outer=design.outer.replace(**changes), inner=design.inner.replace(**changes))
     return design.replace(**changes)
 
-
-def parts(design, part: str = "both"):
-    """The single specs of a design by part name (see pattern.double.design_parts)."""
-    from ..pattern.double import design_parts
-
-    return design_parts(design, part)
