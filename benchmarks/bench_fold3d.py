@@ -11,26 +11,17 @@ state + trimesh), "solid" is ``solidify`` (prisms + manifold3d union),
 from __future__ import annotations
 
 import argparse
-import time
 
 from rebo_fold.fold3d import fold, solidify
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
+from timing import timed
 
 
 def _designs():
     yield "juggler (double)", preset("juggler")
     yield "12 x 40", ReboSpec(n_sides=12, n_layers=40, cone_angle=45, base_side=20, tuck=4)
     yield "24 x 200", ReboSpec(n_sides=24, n_layers=200, cone_angle=45, base_side=20, tuck=4)
-
-
-def _best(fn, repeat):
-    best, value = float("inf"), None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        value = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, value
 
 
 def main() -> None:
@@ -42,13 +33,13 @@ def main() -> None:
           f"{'us/face':>9}{'vol/(A t)':>11}")
     for name, design in _designs():
         repeat = args.repeat if "200" not in name else 1
-        t_mesh, folded = _best(lambda: fold(design), repeat)
+        t_mesh, folded = timed(lambda: fold(design), repeat)
         _ = folded.mesh
         faces = sum(len(layer.pattern.faces_vertices) for layer in folded.layers)
         # a fresh fold each time: solids are cached per folded layer
-        t_solid, solid = _best(lambda: solidify(fold(design).layers), repeat)
+        t_solid, solid = timed(lambda: solidify(fold(design).layers), repeat)
         t_solid = max(t_solid - t_mesh, 0.0)
-        t_export, _ = _best(lambda: solidify(fold(design).layers).mesh, 1)
+        t_export, _ = timed(lambda: solidify(fold(design).layers).mesh, 1)
         t_export = max(t_export - t_solid - t_mesh, 0.0)
         total = t_mesh + t_solid
         print(f"{name:<18}{faces:>8}{t_mesh:>9.3f}{t_solid:>9.3f}{t_export:>10.3f}{total:>9.3f}"

@@ -154,8 +154,7 @@ def workspace(
         files.add("boundary_test.csv", _boundary_csv(params, edges), format="csv", part="boundary edges",
                   profile="-")
         files.add("workspace.json", dumps_json(_clean(report)), format="json", part="summary", profile="-")
-        manifest = files.commit(out, force)
-        typer.echo(f"rebo: wrote {len(files.files)} files and {manifest.name} to {out}", err=True)
+        _commit(files, out, force)
     if as_json:
         _echo_json(report)
         return
@@ -262,8 +261,7 @@ def trajectory(
         files.add("trajectory.png", tracking_png(path, mt, mp), format="png", part="trajectory", profile="-")
         files.add("report.json", dumps_json(_clean({"units": UNITS, **payload})), format="json", part="report",
                   profile="-")
-        manifest = files.commit(out, force)
-        typer.echo(f"rebo: wrote {len(files.files)} files and {manifest.name} to {out}", err=True)
+        _commit(files, out, force)
     if as_json:
         _echo_json(payload)
         return
@@ -397,8 +395,7 @@ def juggle(
                   part="apex vs precompression", profile="-")
         files.add("summary.json", dumps_json(_clean({"units": UNITS, **payload})), format="json", part="summary",
                   profile="-")
-        manifest = files.commit(out, force)
-        typer.echo(f"rebo: wrote {len(files.files)} files and {manifest.name} to {out}", err=True)
+        _commit(files, out, force)
     if as_json:
         _echo_json(payload)
         return
@@ -431,3 +428,8 @@ def _print_juggle(model, run, fp, basin, calibration) -> None:
         lines.append(f"  calibrated                B_s = {calibration.damping:.4g} N*s/m, restitution "
                      f"{calibration.restitution:.4g}, RMS residual {calibration.rms_residual:.3f} mm")
     typer.echo("\n".join(lines))
+
+
+def _commit(files, out: Path, force: bool) -> None:
+    manifest = files.commit(out, force)
+    typer.echo(f"rebo: wrote {len(files.files)} files and {manifest.name} to {out}", err=True)
