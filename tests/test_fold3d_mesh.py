@@ -175,3 +175,11 @@ def test_mesh_clearance_of_separate_sheets():
 def test_crease_classes_all_present_in_mesh(juggler):
     present = {CLASSES[c] for c in np.unique(juggler.outer.pattern.edges_class)}
     assert {"diagonal", "fin_fold", "layer", "waist_long"} <= present
+
+
+@pytest.mark.parametrize("n_sides", [3, 6, 12])
+def test_widest_accepted_tuck_still_has_no_overlapping_fins(n_sides):
+    # the spec's tuck bound (tuck <= base_side) is a size limit: fins never overlap at rest
+    folded = fold(ReboSpec(n_sides=n_sides, tuck=20, base_side=20, cone_angle=60, n_layers=2, glue_tab=3))
+    contact = check_self_contacts(folded)
+    assert len(contact.crossings) == 0 and len(contact.unintended_plies) == 0

@@ -126,8 +126,11 @@ class ReboSpec:
         if self.tuck < 0.0:
             raise SpecError("tuck", f"= {_fmt(self.tuck)} mm must be >= 0", "tuck = 0")
         if self.tuck > self.base_side:
+            # Fins lie in their face's plane outside the corner, so they never overlap at rest
+            # (fold3d's self-contact test checks it up to this bound); beyond it the spring is
+            # more fin than face, a size we treat as a typo rather than a design.
             raise SpecError("tuck", f"= {_fmt(self.tuck)} mm exceeds base_side {_fmt(self.base_side)} mm: "
-                            "each fin would be deeper than the face it hangs from and overlap its neighbour",
+                            "the fins would be wider than the faces they hang from",
                             f"tuck <= {_fmt(self.base_side)}")
         self._check_folds()
         geo = self.geometry
