@@ -1,5 +1,8 @@
 """Open the written files in real tools where they are installed (skipped otherwise).
 
+FOLD files go through the reference FOLD library (npm ``fold``): it must
+rebuild our faces from the edges alone and convert the file to ORIPA.
+
 Inkscape is the reference SVG reader for laser and plotter users: the page
 must come out at the document's true millimetre size and the drawing at the
 pattern's size, in both the mm and the 0.1 mm (simulator) user units.
@@ -7,8 +10,11 @@ pattern's size, in both the mm and the 0.1 mm (simulator) user units.
 
 from __future__ import annotations
 
+import json
+import os
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 
@@ -36,3 +42,29 @@ def test_inkscape_reads_true_size(tmp_path, profile):
 
     w_px, _ = Image.open(png).size                  # whole page at 10 px per mm
     assert w_px / 10 == pytest.approx(pat.width + 10, abs=0.2)
+
+
+def _fold_js() -> str | None:
+    """The npm `fold` library (installed by .ci/run into .ci/node), if node can load it."""
+    node = shutil.which("node")
+    if node is None:
+        return None
+    env_path = str(Path(__file__).resolve().parent.parent / ".ci" / "node" / "node_modules")
+    ok = subprocess.run([node, "-e", "require.resolve('fold')"], capture_output=True,
+                        env={**os.environ, "NODE_PATH": env_path})
+    return env_path if ok.returncode == 0 else None
+
+
+FOLD_JS = _fold_js()
+
+
+@pytest.mark.skipif(FOLD_JS is None, reason="node and the npm 'fold' library are not installed")
+def test_reference_fold_library_rebuilds_our_faces_and_converts_to_oripa(tmp_path):
+    pat = build_pattern(ReboSpec())
+    path = export(pat, tmp_path / "p.fold")
+    script = Path(__file__).resolve().parent / "tools" / "fold_js_check.js"
+    out = subprocess.run([shutil.which("node"), str(script), str(path)], capture_output=True, text=True,
+                         timeout=60, check=True, env={**os.environ, "NODE_PATH": FOLD_JS}).stdout
+    seen = json.loads(out)
+    assert seen["rebuilt"] == seen["ours"] == len(pat.faces_vertices)   # same planar faces from our edges
+    assert seen["opx_lines"] == seen["edges"] == len(pat.edges_vertices)
