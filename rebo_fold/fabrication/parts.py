@@ -18,7 +18,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..errors import SpecError
-from ..export.drawing import Drawing, DrawOptions
+from ..export.drawing import CHAR_WIDTH, Drawing, DrawOptions
 from ..export.layers import Operation, Profile, profile as get_profile
 from .project import Machine, Material, OutputOptions, PartEntry, Project, check_name, rekey
 
@@ -86,7 +86,6 @@ def polygon_area(points: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-CHAR_WIDTH = 0.6   # average glyph advance / text height (as in export.drawing)
 
 
 def footprint(d: Drawing) -> tuple[float, float, float, float]:
