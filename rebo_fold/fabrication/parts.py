@@ -86,8 +86,6 @@ def polygon_area(points: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-
-
 def footprint(d: Drawing) -> tuple[float, float, float, float]:
     pts = [np.array([[0.0, 0.0], [d.width, d.height]])] + [p.points for p in d.paths]
     for t in d.texts:
