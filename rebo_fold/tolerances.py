@@ -11,8 +11,6 @@ class Tolerances:
     precision: int = 6             # decimals written to files (1e-6 mm)
     isometry: float = 1e-9         # relative edge-length error of an exact fold
     planarity: float = 1e-9        # out-of-plane distance / face size
-    angle: float = 1e-9            # degrees; two fold angles this close are equal
-    flat_fold: float = 1e-6        # degrees from +-180 that count as a flat fold
 
 
 TOL = Tolerances()
