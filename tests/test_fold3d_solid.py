@@ -12,10 +12,11 @@ from fold3d_grid import SIDES, grid, label, make
 from rebo_fold.export import render
 from rebo_fold.fold3d import CapOptions, fold, measurements, solidify
 from rebo_fold.fold3d.measure import AREAL_DENSITY_G_M2, PAPER_DOUBLE_REBO_MASS_G
-from rebo_fold.fold3d.solid import ply_levels
+from rebo_fold.fold3d.solid import ply_levels, sheet_solid
+from rebo_fold.fold3d.thicken import face_planes
 from rebo_fold.pattern.presets import preset
 
-THIN = 0.05     # mm: a sheet thin enough that the corner overlaps (O(t^2)) stay below 2 %
+THIN = 0.05     # mm: a thin sheet, where even the flattest cones lose little
 
 
 @pytest.fixture(scope="module")
@@ -41,30 +42,42 @@ def test_solid_is_one_watertight_body_no_bigger_than_the_sheet(spec):
     assert solid.bodies == 1
     # stacked plies overlap only by a sliver, so material is never counted twice
     assert solid.volume <= 1.002 * solid.expected_volume
-    # where plies meet, a thick sheet loses what cannot fit; near-flat cones (faces of a
-    # layer almost on each other) lose most, see docs/fold3d.md
+    # the fins creep out by what the ply joints take, up to MAX_CREEP; near-flat cones (faces
+    # of a layer almost on each other) need more than that and lose most, see docs/fold3d.md
     floor = 0.9 if spec.cone_angle >= 20.0 else 0.6
     assert solid.volume > floor * solid.expected_volume
+    if spec.cone_angle >= 25.0:
+        assert solid.volume == pytest.approx(solid.expected_volume, rel=0.02)
 
 
 MODERATE = [s for s in grid(thickness=THIN) if s.cone_angle >= 25.0]
 
 
 @pytest.mark.parametrize("spec", MODERATE, ids=label)
-def test_thin_sheet_volume_within_two_percent(spec):
+def test_thin_sheet_volume_within_one_percent(spec):
     solid = solidify(fold(spec).layers)
-    assert solid.volume == pytest.approx(solid.expected_volume, rel=0.02)
+    assert solid.volume == pytest.approx(solid.expected_volume, rel=0.01)
+
+
+def _joint_share(folded, field):
+    """Mid-surface the ply-level joints take (or still miss), as a share of area x t."""
+    return sum(getattr(fp, field) for fp in face_planes(folded)) / folded.sheet_area
 
 
 @pytest.mark.parametrize("n", SIDES[1:4])
-def test_volume_deficit_shrinks_with_thickness(n):
-    # the only volume lost is where plies meet at the corners: O(t^2) per mm of crease
-    deficits = []
+def test_corner_take_is_o_t_squared_and_the_fins_put_it_back(n):
+    # where plies of different levels meet, the shifted mid-planes cross inside the corner:
+    # O(t^2) per mm of diagonal, so O(t) relative to the sheet
+    taken = []
     for t in (0.2, 0.05):
-        solid = solidify(fold(make(n, 45.0, 4.0, thickness=t)).layers)
-        deficits.append(1.0 - solid.volume / solid.expected_volume)
-    assert deficits[1] < deficits[0]
-    assert 2.5 < deficits[0] / deficits[1] < 5.5
+        folded = fold(make(n, 45.0, 4.0, thickness=t))
+        taken.append(_joint_share(folded, "taken"))
+        assert _joint_share(folded, "missing") == pytest.approx(0.0, abs=1e-6)
+        # ... and the free fins creep out by as much, so the sheet keeps its volume
+        solid = solidify(folded.layers)
+        assert solid.volume == pytest.approx(solid.expected_volume, rel=2e-3)
+    assert taken[1] < taken[0]
+    assert 2.5 < taken[0] / taken[1] < 5.5
 
 
 def test_fin_plies_are_stacked_not_merged(juggler_outer):
@@ -89,10 +102,20 @@ def test_juggler_solids(juggler):
         solid = solidify([layer])
         _check(solid)
         assert solid.bodies == 1
-        assert solid.volume == pytest.approx(solid.expected_volume, rel=0.06)
+        # the paper's 0.2 mm sheet: within 2 % of area x t (the issue's target) ...
+        assert solid.volume == pytest.approx(solid.expected_volume, rel=0.02)
+        # ... and what is left out is what the capped creep could not put back
+        deficit = 1.0 - solid.volume / solid.expected_volume
+        assert deficit == pytest.approx(_joint_share(layer, "missing"), abs=2e-3)
+    outer = solidify([juggler.outer])
+    assert outer.volume == pytest.approx(outer.expected_volume, rel=2e-3)     # nothing capped
     assembly = solidify(juggler.layers)
     _check(assembly)
     assert assembly.bodies == 2            # two separate tubes, nothing touching
+    # the inner layer's crept fins stay clear of the outer layer (MAX_CREEP sees to that)
+    outer_sheet, inner_sheet = sheet_solid(juggler.outer), sheet_solid(juggler.inner)
+    assert (outer_sheet ^ inner_sheet).volume() == pytest.approx(0.0, abs=1e-9)
+    assert outer_sheet.min_gap(inner_sheet, 1.0) > 0.05
 
 
 def test_caps_make_one_benchable_body(juggler):
@@ -117,6 +140,8 @@ def test_measurements_of_the_juggler(juggler):
     # the sheet alone is lighter than the paper's 16 g (tape and mounting tabs are not counted)
     assert 0.4 * PAPER_DOUBLE_REBO_MASS_G < m["mass_g"] < PAPER_DOUBLE_REBO_MASS_G
     assert m["solid_volume_mm3"] == pytest.approx(solid.volume)
+    # the solid's fins creep out past the rest state's tips (0.8 mm for the juggler)
+    assert 0 < m["solid_outer_diameter_mm"] - m["outer_diameter_mm"] < 2.0
     assert m["clearance_3d_mm"] >= m["clearance_bound_mm"] - 1e-9
     single = measurements(juggler.outer)
     assert "solid_volume_mm3" not in single and single["part"] == "outer"

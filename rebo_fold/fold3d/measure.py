@@ -21,7 +21,9 @@ PAPER_DOUBLE_REBO_MASS_G = 16.0
 def measurements(folded, solid=None, areal_density: float = AREAL_DENSITY_G_M2) -> dict[str, Any]:
     """Rest length, envelope diameters, sheet area, mass estimate, solid volume, strain.
 
-    ``outer_diameter_mm``: the circumscribing cylinder of the thick sheet (fin tips);
+    ``outer_diameter_mm``: the circumscribing cylinder of the thick sheet at the rest
+    state's fin tips; ``solid_outer_diameter_mm`` (with a solid) that of the solid itself,
+    whose fins have crept out by what the ply joints take;
     ``inner_diameter_mm``: the clear bore, the inscribed circle of the innermost
     waist less half a sheet.  Both are exact for the rest state.
     """
@@ -47,6 +49,10 @@ def measurements(folded, solid=None, areal_density: float = AREAL_DENSITY_G_M2) 
         out["clearance_3d_mm"] = folded.clearance3d.distance
         out["clearance_bound_mm"] = folded.clearance_bound
     if solid is not None:
+        from .solid import sheet_radius
+
+        # the thick sheet's own envelope is a little wider: its fins creep out (docs/fold3d.md)
+        out["solid_outer_diameter_mm"] = 2.0 * max(sheet_radius(f) for f in layers)
         out["solid_volume_mm3"] = solid.volume
         out["sheet_volume_mm3"] = solid.expected_volume
         out["solid_caps"] = solid.caps

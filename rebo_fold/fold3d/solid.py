@@ -5,7 +5,8 @@ coincide); here manifold3d unions the slabs into one solid per layer, checks
 that it stays one body and survives float32 export, and adds optional end
 caps: a plate at each end (a disc around the fins with a hole for the
 tendon) so that a printed spring can be loaded on a bench.  The volume is
-below ``area * t`` where three plies meet at the corners; see docs/fold3d.md.
+``area * t`` to within a few tenths of a percent wherever the fins' creep
+(see ``thicken``) is not capped; see docs/fold3d.md.
 """
 
 from __future__ import annotations
@@ -132,13 +133,20 @@ def sheet_solid(folded: FoldedRebo) -> "manifold3d.Manifold":
     return solid
 
 
+def sheet_radius(folded: FoldedRebo) -> float:
+    """Largest distance of the thick sheet from the axis (mm): its fin tips, which creep
+    out past the rest state's by what the ply joints take (see ``thicken``)."""
+    verts = np.asarray(sheet_solid(folded).to_mesh64().vert_properties)[:, :2]
+    return float(np.hypot(verts[:, 0], verts[:, 1]).max())
+
+
 def end_caps(layers: list[FoldedRebo], options: CapOptions = CapOptions()) -> "manifold3d.Manifold":
     """A plate at each end of the spring, fused into the sheet ends."""
     import manifold3d
 
     spec = layers[0].spec
     t = max(f.spec.thickness for f in layers)
-    radius = max(float(np.hypot(f.coords3d[:, 0], f.coords3d[:, 1]).max()) for f in layers) + options.margin
+    radius = max(sheet_radius(f) for f in layers) + options.margin
     hole = options.hole_diameter / 2.0
     bore = min(f.spec.geometry.waist_apothem for f in layers) - t
     if hole >= bore:
@@ -209,5 +217,5 @@ def solidify(layers: list[FoldedRebo], caps: bool = False, cap_options: CapOptio
     return Solid(manifold=solid, sheet_area=area, thickness=t, caps=caps)
 
 
-__all__ = ["CapOptions", "Solid", "solidify", "sheet_solid", "face_prisms", "sheet_pieces", "ply_levels",
+__all__ = ["CapOptions", "Solid", "solidify", "sheet_solid", "sheet_radius", "face_prisms", "sheet_pieces", "ply_levels",
            "end_caps"]

@@ -5,9 +5,9 @@ plane.  Where two faces meet on a fold, each slab ends on the plane that
 bisects the fold of their (ply-shifted) mid-planes (a mitre), so neighbours
 meet instead of overlapping on the inside of the fold and gaping on the
 outside.  On the outline and on the 180-degree folds the slab ends square.
-(Square ends at the diagonals, between plies of different levels, lose less
-at the juggler's corners but bulge past ``area * t`` at 3 and 4 sides, where
-one strip vertex must serve two differently squared faces.)
+(Square ends at the diagonals, between plies of different levels, bulge past
+``area * t`` at 3 and 4 sides, where one strip vertex must serve two
+differently squared faces.)
 
 The plies that coincide in the zero-thickness rest state are stacked by ply
 order instead of merged (merging would lose the fins' second ply, ~15 % of
@@ -17,6 +17,17 @@ At the seam the glue tab lies glued under face 0 (level 1) and the last fin
 ply, hinged to the tab by another 180-degree mountain fold, under the tab
 (level 2).  Stacked plies overlap by ``PLY_OVERLAP * t`` so that touching
 plies fuse into one body whatever the rounding.
+
+The sheet keeps its length.  Where a panel (level 0) folds into a fin ply
+(level 1 or 2) at a diagonal, the two ply-shifted mid-planes cross inside
+the corner, so both faces' mid-surfaces come out shorter than the sheet
+(the panel's by ``t / sin(phi)`` per mm of diagonal and ply step, for a
+dihedral ``phi`` between neighbouring faces).  The fin is a free flap, so in a real
+thick sheet that length pushes its 180-degree fold outward: here every
+face's free edge (its fin fold, the tab hinge, the seam's cut edge) creeps
+outward until the face's mid-surface has its rest-state area again, by at
+most ``MAX_CREEP * t`` (see docs/fold3d.md for the numbers and for what the
+cap leaves out).  ``FacePlanes.taken`` and ``.missing`` record both.
 
 ``sheet_pieces`` builds one closed shell per strip of mitred faces (fast);
 ``face_prisms`` one prism per face (the sturdy fallback).  ``solid`` unions them.
@@ -36,7 +47,10 @@ MITRE_OVERLAP = 0.005     # fraction of t by which mitred neighbours overlap, fo
 FLAT_FOLD_DEG = 179.0     # folds sharper than this are stacked plies, not mitres
 REGULARISE = 1e-3         # weight pulling an ill-conditioned corner towards the plain offset
 TIP_OVERLAP = 0.25        # thicknesses by which tip-to-tip fin triangles overrun each other
-MAX_MITRE_REACH = 20.0    # a corner mitred further than this many thicknesses is a sliver: keep it plain
+MAX_CREEP = 5.0          # thicknesses a free fold may creep (1 mm at 0.2 mm): further, the juggler's inner
+                         # seam column (2.1 mm) would reach the outer layer
+MAX_MITRE_REACH = 40.0    # a corner mitred further than this many thicknesses is a sliver: keep it plain
+                          # (crept tuck-0 fin tips legitimately reach ~15-30 t on flat many-sided cones)
 
 
 def ply_levels(folded: FoldedRebo) -> np.ndarray:
@@ -96,6 +110,8 @@ class FacePlanes:
     side_d: np.ndarray
     mitred: np.ndarray          # per loop edge: a mitre with a neighbour of the same ply level
     neighbour: np.ndarray       # per loop edge: the face across it, -1 on the outline
+    taken: float = 0.0          # mm^2 of mid-surface the ply-level joints take from the face (before creep)
+    missing: float = 0.0        # mm^2 still short after its free fold has crept (creep capped)
 
 
 def face_planes(folded: FoldedRebo, thickness: float | None = None) -> list[FacePlanes]:
@@ -147,9 +163,15 @@ def face_planes(folded: FoldedRebo, thickness: float | None = None) -> list[Face
         scale = np.linalg.norm(c, axis=-1) + 1e-300
         c, d = c / scale[..., None], d / scale
         sign = np.where(np.sum(c * want, -1) < 0, -1.0, 1.0)
-        c, d = c * sign[..., None], d * sign - MITRE_OVERLAP * t
+        c, d = c * sign[..., None], d * sign
         plane_n = np.where(perpendicular[..., None], u_f, c)
         plane_d = np.where(perpendicular, np.sum(u_f * x[a], -1), d)
+        mid = np.sum(o[:, 0] * x[loops[:, 0]], -1) - levels[idx] * t               # each face's mid-plane
+        free = (np.abs(fold[edge]) > FLAT_FOLD_DEG) & (g >= 0)
+        free |= (g < 0) & (pat.vertices_slots[a] == 0) & (pat.vertices_slots[b] == 0)
+        plane_n, plane_d, taken, left = _conserve_area(x, a, b, o[:, 0], mid, plane_n, plane_d, u_f, free,
+                                          _tips(folded, a), _tips(folded, b), t)
+        plane_d = plane_d - np.where(perpendicular, 0.0, MITRE_OVERLAP * t)
         hi = (0.5 - lv) * t + np.where(lv > 0, PLY_OVERLAP * t, 0.0)
         lo = (-0.5 - lv) * t
         base = d_f + lv * t                                            # the face's own plane
@@ -157,8 +179,71 @@ def face_planes(folded: FoldedRebo, thickness: float | None = None) -> list[Face
             planes[fi] = FacePlanes(loop=loops[row], normal=o[row, 0], hi=float(hi[row, 0]), lo=float(lo[row, 0]),
                                     base=float(base[row, 0]), side_n=plane_n[row], side_d=plane_d[row],
                                     mitred=~perpendicular[row] & (levels[gg[row]] == levels[fi]),
-                                    neighbour=g[row])
+                                    neighbour=g[row], taken=float(taken[row]), missing=float(left[row]))
     return [p for p in planes if p is not None]
+
+
+def _mid_polygon(n: np.ndarray, d: np.ndarray, o: np.ndarray, mid: np.ndarray) -> np.ndarray:
+    """(F, m, 3) corners where consecutive side planes cut each face's mid-plane."""
+    m = n.shape[1]
+    mats = np.stack([np.roll(n, 1, axis=1), n, np.broadcast_to(o[:, None, :], n.shape)], axis=2)
+    rhs = np.stack([np.roll(d, 1, axis=1), d, np.broadcast_to(mid[:, None], d.shape)], axis=2)
+    return np.linalg.solve(mats.reshape(-1, 3, 3), rhs.reshape(-1, 3, 1)).reshape(-1, m, 3)
+
+
+def _area(p: np.ndarray, o: np.ndarray) -> np.ndarray:
+    return 0.5 * np.einsum("fj,fj->f", np.cross(p, np.roll(p, -1, axis=1)).sum(axis=1), o)
+
+
+def _tips(folded: FoldedRebo, v: np.ndarray) -> np.ndarray:
+    """Fin tips that must stay put: tuck-0 fins end in a point on every layer boundary."""
+    if folded.spec.geometry.fin > 0:
+        return np.zeros(v.shape, dtype=bool)
+    return folded.pattern.vertices_rows[v] % 2 == 0
+
+
+def _conserve_area(x, a, b, o, mid, plane_n, plane_d, u_f, free, tip_a, tip_b, t):
+    """Move each face's free edge (its 180-degree fold, or the seam's cut edge) outward
+    until the face's mid-surface has the area it has in the zero-thickness rest state.
+
+    Where plies of different levels meet at a diagonal, the shifted mid-planes cross
+    inside the corner, so the thick sheet's mid-surface there is shorter than the
+    sheet itself (the panel's by t / sin(phi) per mm of diagonal and ply step, at a
+    dihedral phi).  The sheet does not shrink: a fin is a free flap, so the length
+    the corner takes pushes its 180-degree fold outward.  A tuck-0 fin turns about
+    its tip (the point on the layer boundary), any other fin edge moves parallel;
+    no edge moves more than ``MAX_CREEP * t``.  Returns the side planes and, per
+    face, the mid-surface area short of the rest state before and after the creep.
+    """
+    plane_n, plane_d = plane_n.copy(), plane_d.copy()
+    area0 = _area(x[a], o)                                   # zero-thickness face area
+
+    def short() -> np.ndarray:
+        return area0 - _area(_mid_polygon(plane_n, plane_d, o, mid), o)
+
+    taken = short()
+    rows, cols = np.nonzero(free)
+    if not len(rows):
+        return plane_n, plane_d, taken, taken
+    w_a = np.where(tip_a[rows, cols], 0.0, 1.0)
+    w_b = np.where(tip_b[rows, cols], 0.0, 1.0)
+    pa, pb, u = x[a[rows, cols]], x[b[rows, cols]], u_f[rows, cols]
+    gain = np.linalg.norm(pb - pa, axis=1) * 0.5 * (w_a + w_b)      # d(area) / d(creep)
+    gain = np.bincount(rows, gain, minlength=len(area0))[rows]        # all free edges of the face
+
+    def place(s: np.ndarray) -> None:
+        qa, qb = pa - (s * w_a)[:, None] * u, pb - (s * w_b)[:, None] * u
+        nn = _unit(np.cross(o[rows], qb - qa))
+        nn *= np.where(np.sum(nn * u, -1) < 0, -1.0, 1.0)[:, None]
+        plane_n[rows, cols], plane_d[rows, cols] = nn, np.sum(nn * qa, -1)
+
+    s = np.zeros(len(rows))
+    missing = taken
+    for _ in range(4):                    # Newton steps on the exact mid-surface polygon
+        s = np.clip(s + missing[rows] / np.maximum(gain, 1e-12), -MAX_CREEP * t, MAX_CREEP * t)
+        place(s)
+        missing = short()
+    return plane_n, plane_d, taken, missing
 
 
 def face_prisms(folded: FoldedRebo, thickness: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
