@@ -11,7 +11,8 @@ import typer
 from . import app
 from ..errors import SpecError
 from .spec_options import (BaseSideOpt, ConeAngleOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, overrides, resolve)
+                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, comma_list, overrides,
+                           resolve, warn_specs)
 
 # kept here (not imported from export.mesh3d) so that --help loads nothing heavy
 FOLD_FORMATS = ("stl", "3mf", "obj", "ply", "glb", "fold")
@@ -24,21 +25,11 @@ ForceOpt = Annotated[bool, typer.Option("--force", help="Overwrite existing file
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the measurements as JSON.")]
 
 
-def _choices(text: str, known: tuple[str, ...], flag: str) -> tuple[str, ...]:
-    names = [f.strip().lower().lstrip(".") for f in text.split(",") if f.strip()]
-    bad = [f for f in names if f not in known]
-    if bad or not names:
-        raise SpecError(flag, f"unknown value {bad[0] if bad else text!r}", "a comma list of " + ",".join(known))
-    return tuple(dict.fromkeys(names))
-
-
 def _design(preset, spec, **flags):
     design = resolve(preset, spec, overrides(**flags))
     from ..pattern.double import design_parts
 
-    for name, s in design_parts(design).items():
-        for w in s.warnings():
-            typer.echo(f"rebo: warning: {name}: {w}", err=True)
+    warn_specs(design_parts(design))
     return design
 
 
@@ -64,7 +55,7 @@ def fold_command(
     from ..export.mesh3d import fold_outputs
     from ..fold3d.measure import format_measurements
 
-    formats = _choices(fmt, FOLD_FORMATS, "--format")
+    formats = tuple(comma_list(fmt, FOLD_FORMATS, "--format"))
     design = _design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height,
                      cone_angle=cone_angle, base_side=base_side, tuck=tuck, theta_rule=theta_rule,
                      thickness=thickness, glue_tab=glue_tab)
@@ -103,7 +94,7 @@ def preview_command(
     from ..fold3d import fold
     from ..pattern.double import DoubleSpec, design_parts
 
-    chosen = _choices(views, VIEW_NAMES, "--views")
+    chosen = tuple(comma_list(views, VIEW_NAMES, "--views"))
     design = _design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height,
                      cone_angle=cone_angle, base_side=base_side, tuck=tuck, theta_rule=theta_rule,
                      thickness=thickness, glue_tab=glue_tab)

@@ -15,6 +15,7 @@ import typer
 
 from ..errors import SpecError
 from . import UserError, app
+from .spec_options import check_output_file
 
 UNITS = {"length": "mm", "volume": "mm^3", "time": "s", "angle": "deg", "velocity": "mm/s",
          "mass": "kg", "stiffness": "N/m", "damping": "N*s/m", "energy": "J", "power": "W"}
@@ -51,12 +52,7 @@ def _write_file(path: Path, data: bytes | str, force: bool, suffixes: tuple[str,
     """One output file, atomically; never overwrites without --force."""
     from ..export.writer import atomic_write
 
-    if path.suffix.lower() not in suffixes:
-        raise UserError(f"{flag} {path}: the file name must end in {' or '.join(suffixes)}")
-    if path.exists() and not force:
-        raise FileExistsError(f"{path} exists; pass --force to overwrite")
-    if path.exists() and path.is_dir():
-        raise UserError(f"{flag} {path} is a folder")
+    check_output_file(path, force, suffixes, flag)
     atomic_write(path, data.encode() if isinstance(data, str) else data)
 
 

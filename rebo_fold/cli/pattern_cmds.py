@@ -12,15 +12,10 @@ import typer
 from ..errors import SpecError
 from . import app
 from .spec_options import (BaseSideOpt, ConeAngleOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, overrides, resolve)
+                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, comma_list, overrides,
+                           resolve, warn_specs)
 
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
-
-
-def _warn(specs) -> None:
-    for name, spec in specs.items():
-        for w in spec.warnings():
-            typer.echo(f"rebo: warning: {name}: {w}", err=True)
 
 
 @app.command()
@@ -38,7 +33,7 @@ def info(
     design = resolve(preset, spec, overrides(
         n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
         base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
-    _warn(design_parts(design))
+    warn_specs(design_parts(design))
     report = design_report(design)
     typer.echo(json.dumps(report, indent=1) if as_json else format_report(report))
 
@@ -63,17 +58,6 @@ class Profile(str, Enum):
     laser = "laser"
     simulator = "simulator"
     print = "print"
-
-
-def _formats(text: str) -> list[str]:
-    from ..export.bundle import PATTERN_FORMATS
-
-    names = [f.strip().lower().lstrip(".") for f in text.split(",") if f.strip()]
-    bad = [f for f in names if f not in PATTERN_FORMATS]
-    if bad or not names:
-        raise SpecError("--format", f"unknown format {bad[0] if bad else text!r}",
-                        "a comma list of " + ",".join(PATTERN_FORMATS))
-    return list(dict.fromkeys(names))
 
 
 def _perforation(text: str | None) -> tuple[float, float] | None:
@@ -105,15 +89,15 @@ def pattern(
     glue_marks: Annotated[bool, typer.Option("--glue-marks/--no-glue-marks", help="Mark the glue area.")] = True,
 ) -> None:
     """Write crease patterns (SVG, DXF, FOLD; PNG with --preview) and a manifest."""
-    from ..export.bundle import drawing_options, pattern_outputs
+    from ..export.bundle import PATTERN_FORMATS, drawing_options, pattern_outputs
     from ..pattern.double import design_parts
 
     design = resolve(preset, spec, overrides(
         n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
         base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
-    formats = _formats(fmt) + (["png"] if preview else [])
+    formats = comma_list(fmt, PATTERN_FORMATS, "--format") + (["png"] if preview else [])
     specs = design_parts(design, part)
-    _warn(specs)
+    warn_specs(specs)
     options = drawing_options(kerf=kerf, margin=margin, perforation=_perforation(perforate),
                               label=label, glue_marks=glue_marks)
     typer.echo(f"rebo: rendering {len(specs)} part(s) as {','.join(dict.fromkeys(formats))}", err=True)

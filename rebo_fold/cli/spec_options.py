@@ -82,3 +82,32 @@ def resolve(preset: str | None, spec_file: Path | None, changes: dict[str, Any])
         return DoubleSpec(outer=design.outer.replace(**changes), inner=design.inner.replace(**changes))
     return design.replace(**changes)
 
+
+
+def comma_list(text: str, known: tuple[str, ...], flag: str) -> list[str]:
+    """The names of a comma list such as ``svg,dxf``, each checked against ``known``."""
+    names = [f.strip().lower().lstrip(".") for f in text.split(",") if f.strip()]
+    bad = [f for f in names if f not in known]
+    if bad or not names:
+        raise SpecError(flag, f"unknown value {bad[0] if bad else text!r}", "a comma list of " + ",".join(known))
+    return list(dict.fromkeys(names))
+
+
+def warn_specs(specs: dict[str, Any]) -> None:
+    """Each part's spec warnings (e.g. buckling above 45 deg), one stderr line each."""
+    for name, spec in specs.items():
+        for w in spec.warnings():
+            typer.echo(f"rebo: warning: {name}: {w}", err=True)
+
+
+def check_output_file(path: Path, force: bool, suffixes: tuple[str, ...], flag: str) -> None:
+    """Refuse a single output file with the wrong suffix, a folder, or an existing file without --force."""
+    from . import UserError
+
+    if path.suffix.lower() not in suffixes:
+        kinds = "/".join(x.lstrip(".").upper() for x in suffixes)
+        raise UserError(f"{flag} {path}: the file is {kinds}; its name must end in {' or '.join(suffixes)}")
+    if path.exists() and path.is_dir():
+        raise UserError(f"{flag} {path} is a folder")
+    if path.exists() and not force:
+        raise FileExistsError(f"{path} exists; pass --force to overwrite")

@@ -8,9 +8,10 @@ from typing import Annotated, Optional
 
 import typer
 
-from . import UserError, app
+from . import app
 from .spec_options import (BaseSideOpt, ConeAngleOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, overrides, resolve)
+                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, check_output_file,
+                           overrides, resolve, warn_specs)
 from ..errors import SpecError
 
 UNITS = {"stiffness": "N/m", "length": "mm", "force": "N", "energy": "J", "angle": "deg", "stress": "kPa"}
@@ -34,12 +35,8 @@ def _model(calibration: Path | None):
 
 
 def _check_plot(plot: Path | None, force: bool) -> None:
-    if plot is None:
-        return
-    if plot.suffix.lower() != ".png":
-        raise UserError(f"--plot {plot}: the plot is a PNG; name it FILE.png")
-    if plot.exists() and not force:
-        raise FileExistsError(f"{plot} exists; pass --force to overwrite")
+    if plot is not None:
+        check_output_file(plot, force, (".png",), "--plot")
 
 
 def _write_plot(plot: Path, curves, title: str) -> None:
@@ -95,9 +92,7 @@ def stiffness(
     k_es = robot_stiffness(k_stack, springs)
     for f in pred.flags:
         typer.echo(f"rebo: warning: flagged: {f}", err=True)
-    for name, s in parts(design).items():
-        for w in s.warnings():
-            typer.echo(f"rebo: warning: {name}: {w}", err=True)
+    warn_specs(parts(design))
     report = {
         "units": UNITS, "design": design.to_dict(), "model": model.describe(), "prediction": pred.to_dict(),
         "curve": curve.to_dict(), "stress_strain": {**stress.to_dict(),
