@@ -110,14 +110,19 @@ def chain_edges(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
     return out
 
 
+def _bends(prev: np.ndarray, points: np.ndarray, nxt: np.ndarray) -> np.ndarray:
+    """True where the path turns at ``points`` (not on a straight run from prev to nxt)."""
+    a, b = points - prev, nxt - points
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    scale = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
+    return np.abs(cross) > 1e-9 * np.maximum(scale, 1e-30)
+
+
 def _drop_straight(points: np.ndarray) -> np.ndarray:
     """Remove interior points of an open polyline that lie on a straight run."""
     if len(points) < 3:
         return points
-    a, b = points[1:-1] - points[:-2], points[2:] - points[1:-1]
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    scale = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
-    keep = np.concatenate([[True], np.abs(cross) > 1e-9 * scale, [True]])
+    keep = np.concatenate([[True], _bends(points[:-2], points[1:-1], points[2:]), [True]])
     return points[keep]
 
 
@@ -137,12 +142,8 @@ def perforate(segment: np.ndarray, cut: float, bridge: float) -> list[np.ndarray
 
 
 def _simplify_loop(points: np.ndarray) -> np.ndarray:
-    """Drop vertices that lie on the straight line through their neighbours."""
-    prev, nxt = np.roll(points, 1, axis=0), np.roll(points, -1, axis=0)
-    a, b = points - prev, nxt - points
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    scale = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
-    return points[np.abs(cross) > 1e-9 * np.maximum(scale, 1e-30)]
+    """Drop vertices of a closed loop that lie on the straight line through their neighbours."""
+    return points[_bends(np.roll(points, 1, axis=0), points, np.roll(points, -1, axis=0))]
 
 
 def _offset_loop(points: np.ndarray, distance: float) -> np.ndarray:
