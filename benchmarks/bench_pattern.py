@@ -12,7 +12,7 @@ import subprocess
 import sys
 import time
 
-from rebo_fold.export import render
+from rebo_fold.formats import render
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec

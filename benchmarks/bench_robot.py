@@ -19,11 +19,12 @@ def main() -> None:
     from rebo_fold.assembly.bom import build_bom
     from rebo_fold.assembly.checks import robot_checks
     from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
-    from rebo_fold.assembly.preview import assembly_parts, glb_bytes, preview_png
+    from rebo_fold.assembly.preview import assembly_parts
+    from rebo_fold.formats.robot_preview import glb_bytes, preview_png
     from rebo_fold.assembly.pulley import pulley_mesh
     from rebo_fold.assembly.robot import RobotSpec
-    from rebo_fold.export.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
-    from rebo_fold.export.robot_bundle import robot_outputs
+    from rebo_fold.formats.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+    from rebo_fold.formats.robot_bundle import robot_outputs
 
     robot = RobotSpec()
     patterns = tabbed_patterns(robot)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rebo_fold.export.writer import atomic_write
+from rebo_fold.formats.writer import atomic_write
 from rebo_fold.fabrication.bundle import build_bundle
 from rebo_fold.fabrication.pdf import figure_png, tile_figure
 from rebo_fold.fabrication.preview import sheet_png

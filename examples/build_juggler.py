@@ -11,15 +11,17 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from rebo_fold.assembly.bom import bom_markdown, build_bom
+from rebo_fold.assembly.bom import build_bom
+from rebo_fold.formats.bom import bom_markdown
 from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
-from rebo_fold.assembly.preview import assembly_parts, preview_png
+from rebo_fold.assembly.preview import assembly_parts
+from rebo_fold.formats.robot_preview import preview_png
 from rebo_fold.assembly.pulley import pulley_mesh
 from rebo_fold.assembly.robot import RobotSpec
-from rebo_fold.export.drawing import build_drawing
-from rebo_fold.export.plate2d import plate_drawing, render_plate_png
-from rebo_fold.export.robot_bundle import fix_glue_mark, robot_outputs
-from rebo_fold.export.writer import atomic_write
+from rebo_fold.formats.drawing import build_drawing
+from rebo_fold.formats.plate2d import plate_drawing, render_plate_png
+from rebo_fold.formats.robot_bundle import fix_glue_mark, robot_outputs
+from rebo_fold.formats.writer import atomic_write
 
 ROOT = Path(__file__).resolve().parent.parent
 IMG = ROOT / "docs" / "img"

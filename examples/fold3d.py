@@ -9,10 +9,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rebo_fold.export import render
-from rebo_fold.export.writer import atomic_write
+from rebo_fold.formats import render
+from rebo_fold.formats.writer import atomic_write
 from rebo_fold.fold3d import check_self_contacts, fold, measurements, solidify
-from rebo_fold.fold3d.measure import format_measurements
+from rebo_fold.formats.text import format_measurements
 from rebo_fold.fold3d.mesh import strain_note
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec

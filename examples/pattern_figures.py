@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rebo_fold.export import render
-from rebo_fold.export.figures import parameter_figure
-from rebo_fold.export.writer import atomic_write
+from rebo_fold.formats import render
+from rebo_fold.formats.figures import parameter_figure
+from rebo_fold.formats.writer import atomic_write
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec

@@ -19,8 +19,8 @@ _EXPORTS = {
     "CreasePattern": "rebo_fold.pattern.layout",
     "rest_state": "rebo_fold.pattern.rest_state",
     "preset": "rebo_fold.pattern.presets",
-    "export": "rebo_fold.export",
-    "write_patterns": "rebo_fold.export.bundle",
+    "export": "rebo_fold.formats",
+    "write_patterns": "rebo_fold.formats.bundle",
 }
 
 __all__ = sorted(_EXPORTS) + ["__version__"]

@@ -8,7 +8,8 @@ import pytest
 from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
-from rebo_fold.assembly.bom import (ACRYLIC_DENSITY, PAPER_BODY_MASS_G, bom_json, bom_markdown, build_bom,
+from rebo_fold.formats.bom import bom_json, bom_markdown
+from rebo_fold.assembly.bom import (ACRYLIC_DENSITY, PAPER_BODY_MASS_G, build_bom,
                                     tendon_length)
 from rebo_fold.assembly.checks import stroke_report
 from rebo_fold.assembly.params import JugglerParams

@@ -12,9 +12,9 @@ import pytest
 from shapely.geometry import LineString
 from shapely.ops import unary_union
 
-from rebo_fold.export import render
-from rebo_fold.export.drawing import DrawOptions
-from rebo_fold.export.layers import PROFILES, Operation
+from rebo_fold.formats import render
+from rebo_fold.formats.drawing import DrawOptions
+from rebo_fold.formats.layers import PROFILES, Operation
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.spec import ReboSpec
 

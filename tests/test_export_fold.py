@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from rebo_fold.export import render
+from rebo_fold.formats import render
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.spec import ReboSpec
 

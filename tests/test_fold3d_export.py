@@ -12,8 +12,8 @@ import pytest
 import trimesh
 
 from fold3d_grid import make
-from rebo_fold.export import REGISTRY, export, render
-from rebo_fold.export.mesh3d import GLB_SCALE, MESH_FORMATS, fold_outputs
+from rebo_fold.formats import REGISTRY, export, render
+from rebo_fold.formats.mesh3d import GLB_SCALE, MESH_FORMATS, fold_outputs
 from rebo_fold.fold3d import fold, solidify
 from rebo_fold.pattern.presets import preset
 
@@ -42,8 +42,9 @@ def _same_bounds(a, b, tol=1e-5):
 
 
 def test_registry_has_the_3d_formats():
-    for fmt in MESH_FORMATS + ("png3d",):
-        assert REGISTRY[fmt][0] == "rebo_fold.export.mesh3d"
+    for fmt in MESH_FORMATS:
+        assert REGISTRY[fmt][0] == "rebo_fold.formats.mesh3d"
+    assert REGISTRY["png3d"][0] == "rebo_fold.formats.fold_preview"
 
 
 @pytest.mark.parametrize("fmt", ["stl", "obj", "ply"])

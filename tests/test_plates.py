@@ -18,7 +18,7 @@ from rebo_fold.assembly.checks import require, robot_checks
 from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
 from rebo_fold.assembly.robot import MotorMount, PlateSpec, RobotSpec
 from rebo_fold.errors import SpecError
-from rebo_fold.export.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+from rebo_fold.formats.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
 from rebo_fold.pattern.mount_tabs import MountTabs, tab_hinges
 
 NS = "{http://www.w3.org/2000/svg}"

@@ -12,7 +12,7 @@ import pytest
 import trimesh
 
 from rebo_fold.assembly.pulley import PulleyGeometry, pulley_mesh, pulley_solid
-from rebo_fold.export import render
+from rebo_fold.formats import render
 from rebo_fold.assembly.params import JugglerParams
 from rebo_fold.assembly.robot import PulleySpec, RobotSpec
 from rebo_fold.errors import SpecError

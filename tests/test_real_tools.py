@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from rebo_fold.export import export
+from rebo_fold.formats import export
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.spec import ReboSpec
 

@@ -11,6 +11,7 @@ from rebo_fold.assembly import kinematics as kin
 from rebo_fold.assembly import trajectory as tr
 from rebo_fold.assembly.params import JugglerParams
 from rebo_fold.errors import SpecError
+from rebo_fold.formats.csv import trajectory_csv
 
 P = JugglerParams()
 
@@ -63,7 +64,7 @@ def test_bad_circle_arguments():
 
 def test_csv_has_units_and_round_trips():
     path = tr.circle(P, 7.0, rate=50.0)
-    text = path.to_csv()
+    text = trajectory_csv(path)
     header = text.splitlines()[0].split(",")
     assert header == ["t_s", "x_mm", "y_mm", "z_mm", "l1_mm", "l2_mm", "l3_mm",
                       "theta1_deg", "theta2_deg", "theta3_deg"]

@@ -10,7 +10,7 @@ import trimesh
 
 from rebo_fold.assembly import kinematics as kin
 from rebo_fold.assembly import workspace as ws
-from rebo_fold.assembly.mesh_io import mesh_bytes
+from rebo_fold.formats import render as mesh_render
 from rebo_fold.assembly.params import JugglerParams
 
 PARAMS = [JugglerParams(), JugglerParams(d=25.0, l_max=100.0, l_min=60.0)]
@@ -108,10 +108,10 @@ def test_boundary_edges_are_the_twelve_cube_edges():
 
 
 def test_stl_and_glb_export_round_trip(mesh32):
-    stl = trimesh.load(io.BytesIO(mesh_bytes(mesh32, "stl")), file_type="stl")
+    stl = trimesh.load(io.BytesIO(mesh_render(mesh32, "stl")), file_type="stl")
     assert stl.is_watertight
     assert stl.volume == pytest.approx(mesh32.volume, rel=1e-5)
-    scene = trimesh.load(io.BytesIO(mesh_bytes(mesh32, "glb")), file_type="glb")
+    scene = trimesh.load(io.BytesIO(mesh_render(mesh32, "glb")), file_type="glb")
     glb = scene.to_geometry() if hasattr(scene, "to_geometry") else scene.dump(concatenate=True)
     lo, hi = glb.bounds
     # metres, +Y up: the mm z range [66, 88] becomes y in [0.066, 0.088]; mm y becomes −z
@@ -119,4 +119,4 @@ def test_stl_and_glb_export_round_trip(mesh32):
     assert lo[2] == pytest.approx(-mesh32.bounds[1, 1] * 1e-3, abs=1e-6)
     assert glb.volume == pytest.approx(mesh32.volume * 1e-9, rel=1e-4)
     with pytest.raises(ValueError):
-        mesh_bytes(mesh32, "obj")
+        mesh_render(mesh32, "xyz")

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from rebo_fold import preset, write_patterns
-from rebo_fold.export.writer import OutputSet
+from rebo_fold.formats.writer import OutputSet
 
 
 def test_commit_writes_files_and_manifest(tmp_path):

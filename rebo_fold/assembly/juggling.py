@@ -304,15 +304,6 @@ class JuggleRun:
         last = self.bounces[-1] if self.bounces else None
         return "captured" if last is not None and last.captured else None
 
-    def to_csv(self) -> str:
-        """One row per bounce; flags as 0/1, nan where a captured ball has no value."""
-        head = "bounce," + ",".join(name + suffix for name, suffix in BOUNCE_COLUMNS) + "\n"
-        rows = []
-        for i, b in enumerate(self.bounces, 1):
-            cells = [f"{int(v)}" if isinstance(v, bool) else f"{v:.6f}" for v in b.as_dict().values()]
-            rows.append(f"{i}," + ",".join(cells) + "\n")
-        return head + "".join(rows)
-
 
 def simulate(model: JugglingModel, start_apex: float = 100.0, bounces: int = 30) -> JuggleRun:
     """Bounce ``bounces`` times from ``start_apex`` (mm); stops early if the ball is captured."""

@@ -6,7 +6,7 @@ radius ``r_p`` (the pulley radius of the kinematics: tendon travel =
 set-screw hole onto the shaft.  The tendon anchors through a chordal hole
 across the core (parallel to x, midway between the bore and the winding
 surface), so it enters on one side, is knotted on the other and winds
-from there.  The files (STL, 3MF) are written by ``export.mesh3d``.
+from there.  The files (STL, 3MF) are written by ``formats.mesh3d``.
 """
 
 from __future__ import annotations

@@ -13,7 +13,6 @@ vertical circle of radius 6 mm centred at ``[0, 0, (l_min + l_max)/2]``;
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,8 +22,6 @@ from .kinematics import LIMIT_TOL, length_margin, lengths_to_motor_angles, posit
 from .params import JugglerParams
 
 PLANES = {"horizontal": (0, 1), "vertical": (0, 2), "vertical-xz": (0, 2), "vertical-yz": (1, 2)}
-CSV_HEADER = ("t_s", "x_mm", "y_mm", "z_mm", "l1_mm", "l2_mm", "l3_mm",
-              "theta1_deg", "theta2_deg", "theta3_deg")
 
 
 @dataclass(frozen=True)
@@ -40,13 +37,6 @@ class Trajectory:
     radius: float | None = None            # mm, for circles
     center: tuple | None = None            # mm, for circles
     plane: str | None = None
-
-    def to_csv(self, decimals: int = 6) -> str:
-        table = np.column_stack([self.t, self.points, self.lengths, self.motor_angles])
-        buf = io.StringIO()
-        buf.write(",".join(CSV_HEADER) + "\n")
-        np.savetxt(buf, table, delimiter=",", fmt=f"%.{decimals}f")
-        return buf.getvalue()
 
 
 def _plan(params: JugglerParams, t: np.ndarray, points: np.ndarray, **meta) -> Trajectory:

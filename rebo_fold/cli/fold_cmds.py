@@ -14,7 +14,7 @@ from .spec_options import (BaseSideOpt, ConeAngleOpt, GlueTabOpt, LayerHeightOpt
                            SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, comma_list, overrides,
                            resolve, warn_specs)
 
-# kept here (not imported from export.mesh3d) so that --help loads nothing heavy
+# kept here (not imported from formats.mesh3d) so that --help loads nothing heavy
 FOLD_FORMATS = ("stl", "3mf", "obj", "ply", "glb", "fold")
 VIEW_NAMES = ("isometric", "side", "top", "cut-away", "sections")
 
@@ -52,8 +52,8 @@ def fold_command(
 ) -> None:
     """Fold a design: rest-state meshes (STL/3MF/OBJ/PLY mm, GLB m +Y up), printable solids, FOLD with the
     folded frame, PNG previews, a manifest, and its measurements."""
-    from ..export.mesh3d import fold_outputs
-    from ..fold3d.measure import format_measurements
+    from ..formats.mesh3d import fold_outputs
+    from ..formats.text import format_measurements
 
     formats = tuple(comma_list(fmt, FOLD_FORMATS, "--format"))
     design = _design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height,
@@ -89,8 +89,8 @@ def preview_command(
     force: ForceOpt = False,
 ) -> None:
     """A quick PNG look at the folded rest state of any design (one image, both layers if double)."""
-    from ..export import render
-    from ..export.writer import OutputSet
+    from ..formats import render
+    from ..formats.writer import OutputSet
     from ..fold3d import fold
     from ..pattern.double import DoubleSpec, design_parts
 

@@ -50,7 +50,7 @@ def _robot(d: float, l_max: float, l_min: float | None, pulley_radius: float, st
 
 def _write_file(path: Path, data: bytes | str, force: bool, suffixes: tuple[str, ...], flag: str) -> None:
     """One output file, atomically; never overwrites without --force."""
-    from ..export.writer import atomic_write
+    from ..formats.writer import atomic_write
 
     check_output_file(path, force, suffixes, flag)
     atomic_write(path, data.encode() if isinstance(data, str) else data)
@@ -85,16 +85,10 @@ def _read_text(path: Path, flag: str) -> str:
 # --------------------------------------------------------------------------- workspace
 
 def _boundary_csv(params, edges) -> str:
-    import numpy as np
-
     from ..assembly.kinematics import lengths_to_motor_angles
+    from ..formats.csv import boundary_csv
 
-    lines = ["edge,moving_leg,l1_mm,l2_mm,l3_mm,x_mm,y_mm,z_mm,theta1_deg,theta2_deg,theta3_deg"]
-    for i, e in enumerate(edges, 1):
-        angles = lengths_to_motor_angles(params, e["lengths"])
-        for row in np.column_stack([e["lengths"], e["points"], angles]):
-            lines.append(f"{i},{e['moving']}," + ",".join(f"{v:.6f}" for v in row))
-    return "\n".join(lines) + "\n"
+    return boundary_csv(edges, [lengths_to_motor_angles(params, e["lengths"]) for e in edges])
 
 
 @app.command()
@@ -116,7 +110,7 @@ def workspace(
         raise SpecError("--order", f"= {order} must be in [1, 200]", "--order 16")
     if not 2 <= mesh_resolution <= 400:
         raise SpecError("--mesh-resolution", f"= {mesh_resolution} must be in [2, 400]", "--mesh-resolution 32")
-    from ..assembly import mesh_io
+    from ..formats import render
     from ..assembly.workspace import boundary_edges, boundary_mesh, summarize
 
     summary = summarize(params, order=order, mesh_resolution=mesh_resolution)
@@ -125,7 +119,7 @@ def workspace(
     solid = boundary_mesh(params, mesh_resolution)
 
     def picture() -> bytes:
-        from ..assembly.plots import workspace_png
+        from ..formats.juggler_plots import workspace_png
 
         return workspace_png(params, edges, boundary_mesh(params, 12))
 
@@ -133,19 +127,19 @@ def workspace(
         _write_file(plot, picture(), force, (".png",), "--plot")
     if mesh:
         fmt = mesh.suffix.lower().lstrip(".")
-        if fmt not in mesh_io.FORMATS:
+        if fmt not in ("stl", "glb"):
             raise UserError(f"--mesh {mesh}: the file name must end in .stl or .glb")
-        _write_file(mesh, mesh_io.mesh_bytes(solid, fmt), force, (".stl", ".glb"), "--mesh")
+        _write_file(mesh, render(solid, fmt), force, (".stl", ".glb"), "--mesh")
     if csv:
         _write_file(csv, _boundary_csv(params, edges), force, (".csv",), "--csv")
     if out:
-        from ..export.writer import OutputSet, dumps_json
+        from ..formats.writer import OutputSet, dumps_json
 
         files = OutputSet("workspace", extra={"params": params.as_dict()})
         files.add("workspace.png", picture(), format="png", part="workspace", profile="-")
-        files.add("workspace.stl", mesh_io.mesh_bytes(solid, "stl"), format="stl", part="workspace",
+        files.add("workspace.stl", render(solid, "stl"), format="stl", part="workspace",
                   profile="-", units="mm")
-        files.add("workspace.glb", mesh_io.mesh_bytes(solid, "glb"), format="glb", part="workspace",
+        files.add("workspace.glb", render(solid, "glb"), format="glb", part="workspace",
                   profile="-", units="m, +Y up")
         files.add("boundary_test.csv", _boundary_csv(params, edges), format="csv", part="boundary edges",
                   profile="-")
@@ -214,6 +208,7 @@ def trajectory(
         raise SpecError("KIND", f"= {kind!r} is not a trajectory kind", "circle or waypoints")
     params = _robot(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
     from ..assembly import trajectory as tr
+    from ..formats.csv import trajectory_csv
 
     if kind == "circle":
         if waypoints is not None:
@@ -238,9 +233,9 @@ def trajectory(
             raise SpecError("--measured", "CSV needs a t_s column", "a header t_s,x_mm,y_mm,z_mm")
         tracking = tr.tracking_error(path, mt, mp)
     if csv:
-        _write_file(csv, path.to_csv(), force, (".csv",), "--csv")
+        _write_file(csv, trajectory_csv(path), force, (".csv",), "--csv")
     if plot:
-        from ..assembly.plots import tracking_png
+        from ..formats.juggler_plots import tracking_png
 
         _write_file(plot, tracking_png(path, mt, mp), force, (".png",), "--plot")
     payload = {"kind": kind, "params": params.as_dict(), "feasibility": report.as_dict(),
@@ -249,11 +244,11 @@ def trajectory(
         payload["circle"] = {"radius_mm": path.radius, "plane": path.plane, "center_mm": list(path.center),
                              "period_s": period, "cycles": cycles}
     if out:
-        from ..assembly.plots import tracking_png
-        from ..export.writer import OutputSet, dumps_json
+        from ..formats.juggler_plots import tracking_png
+        from ..formats.writer import OutputSet, dumps_json
 
         files = OutputSet("trajectory", extra={"kind": kind})
-        files.add("commands.csv", path.to_csv(), format="csv", part="motor commands", profile="-")
+        files.add("commands.csv", trajectory_csv(path), format="csv", part="motor commands", profile="-")
         files.add("trajectory.png", tracking_png(path, mt, mp), format="png", part="trajectory", profile="-")
         files.add("report.json", dumps_json(_clean({"units": UNITS, **payload})), format="json", part="report",
                   profile="-")
@@ -315,6 +310,7 @@ def juggle(
     params = _robot(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
     from ..assembly.juggling import Ball, JugglingModel, Separation, get_ball, simulate
     from ..assembly import juggling_map as jm
+    from ..formats.csv import bounces_csv
 
     chosen = get_ball(ball)
     if restitution is not None or mass is not None:
@@ -348,18 +344,20 @@ def juggle(
     def artefacts():
         import numpy as np
 
-        from ..assembly import plots
+        from ..formats import juggler_plots as plots
 
         heights = np.linspace(0.0, max(3 * fp.apex, 2 * start_apex, 50.0), 61)
         nxt = jm.return_map_curve(model, heights)
         starts = sorted({start_apex, 0.0, 0.5 * fp.apex, 2.5 * fp.apex + 20})
         runs = [run] + [simulate(model, s, max(bounces, 12)) for s in starts if s != start_apex]
         title = f"{chosen.name}, p_com = {precompression:g} mm, B_s = {model.damping:.3g} N·s/m"
-        rmap_csv = "apex_mm,next_apex_mm\n" + "".join(f"{h:.6f},{q:.6f}\n" for h, q in zip(heights, nxt))
+        from ..formats.csv import return_map_csv
+
+        rmap_csv = return_map_csv(heights, nxt)
         return heights, nxt, runs, title, rmap_csv, plots
 
     if csv:
-        _write_file(csv, run.to_csv(), force, (".csv",), "--csv")
+        _write_file(csv, bounces_csv(run), force, (".csv",), "--csv")
     if plot:
         heights, nxt, runs, title, _, plots = artefacts()
         _write_file(plot, plots.juggle_png(runs, heights, nxt, fp, title), force, (".png",), "--plot")
@@ -367,18 +365,18 @@ def juggle(
         import numpy as np
 
         from ..assembly.juggling import BALLS
-        from ..export.writer import OutputSet, dumps_json
+        from ..formats.writer import OutputSet, dumps_json
 
         heights, nxt, runs, title, rmap_csv, plots = artefacts()
         pre = np.linspace(1.0, params.stroke, 12)
         states = jm.steady_states(list(BALLS.values()), pre, model)
         curves = {n: np.array([fp.apex if fp else np.nan for fp in row]) for n, row in states.items()}
         beyond = {n: np.array([bool(fp and fp.bounce.beyond_hookean) for fp in row]) for n, row in states.items()}
-        curve_csv = ("precompression_mm," + ",".join(f"{n}_apex_mm,{n}_beyond_hookean" for n in curves) + "\n"
-                     + "".join(f"{p:.6f}," + ",".join(f"{curves[n][i]:.6f},{int(beyond[n][i])}" for n in curves)
-                               + "\n" for i, p in enumerate(pre)))
+        from ..formats.csv import apex_csv
+
+        curve_csv = apex_csv(pre, curves, beyond)
         files = OutputSet("juggle", extra={"model": _clean(model.as_dict())})
-        files.add("bounces.csv", run.to_csv(), format="csv", part="bounces", profile="-")
+        files.add("bounces.csv", bounces_csv(run), format="csv", part="bounces", profile="-")
         files.add("return_map.csv", rmap_csv, format="csv", part="return map", profile="-")
         files.add("apex_vs_precompression.csv", curve_csv, format="csv", part="apex vs precompression", profile="-")
         files.add("juggle.png", plots.juggle_png(runs, heights, nxt, fp, title), format="png", part="summary",

@@ -28,7 +28,8 @@ def info(
 ) -> None:
     """Print every derived quantity of a design (mm, degrees)."""
     from ..pattern.double import design_parts
-    from ..pattern.report import design_report, format_report
+    from ..formats.text import format_report
+    from ..pattern.report import design_report
 
     design = resolve(preset, spec, overrides(
         n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
@@ -89,7 +90,7 @@ def pattern(
     glue_marks: Annotated[bool, typer.Option("--glue-marks/--no-glue-marks", help="Mark the glue area.")] = True,
 ) -> None:
     """Write crease patterns (SVG, DXF, FOLD; PNG with --preview) and a manifest."""
-    from ..export.bundle import PATTERN_FORMATS, drawing_options, pattern_outputs
+    from ..formats.bundle import PATTERN_FORMATS, drawing_options, pattern_outputs
     from ..pattern.double import design_parts
 
     design = resolve(preset, spec, overrides(

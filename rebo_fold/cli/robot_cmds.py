@@ -123,7 +123,7 @@ def robot(
 ) -> None:
     """Write the juggler's springs (with tabs), plates, pulley, BOM and assembly preview, plus a manifest."""
     flags = {k: v for k, v in locals().items() if k in FLAG_TARGETS or k == "motor_torque"}
-    from ..export.robot_bundle import robot_outputs, robot_summary
+    from ..formats.robot_bundle import robot_outputs, robot_summary
 
     try:
         design = robot_spec(spec, flags)

@@ -40,8 +40,8 @@ def _check_plot(plot: Path | None, force: bool) -> None:
 
 
 def _write_plot(plot: Path, curves, title: str) -> None:
-    from ..export.writer import atomic_write
-    from ..stiffness.curve import plot_png
+    from ..formats.writer import atomic_write
+    from ..formats.stiffness_plot import plot_png
 
     atomic_write(plot, plot_png(curves, title=title))
     typer.echo(f"{plot}  (force-stroke plot)", err=True)
@@ -74,7 +74,8 @@ def stiffness(
     """Predict the stiffness (N/m), usable stroke and stored energy of a design, with a force-stroke plot."""
     from ..pattern.double import design_parts as parts
     from ..stiffness.combine import robot_stiffness, series
-    from ..stiffness.curve import HOOKEAN_FRACTION, ascii_plot, force_stroke, plies_per_half_layer
+    from ..formats.text import ascii_plot
+    from ..stiffness.curve import HOOKEAN_FRACTION, force_stroke, plies_per_half_layer
     from ..stiffness.model import predict
     from ..stiffness.stress import stress_strain
 
@@ -211,7 +212,7 @@ def _betas(d) -> str:
 
 
 def _design_outputs(chosen, result, model):
-    from ..export.bundle import pattern_outputs
+    from ..formats.bundle import pattern_outputs
 
     outputs = pattern_outputs(chosen.spec, command="design")
     outputs.extra["design"] = {"units": UNITS, "target_N_per_m": result.target, "tolerance": result.tolerance,

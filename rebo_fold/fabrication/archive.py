@@ -5,7 +5,7 @@ from __future__ import annotations
 import io
 import zipfile
 
-from ..export.writer import OutputSet, dumps_json
+from ..formats.writer import OutputSet, dumps_json
 
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)       # the earliest date a zip can hold: no build time leaks in
 

@@ -1,7 +1,7 @@
 """One fabrication bundle from one project: sheets, PDFs, job sheet, manifest, archive.
 
 ``build_bundle`` does everything in memory and returns a ``Build`` whose
-``outputs`` (an ``export.writer.OutputSet``) the caller commits: files are
+``outputs`` (an ``formats.writer.OutputSet``) the caller commits: files are
 written atomically, inside the output folder only, existing ones kept
 unless forced.  Nothing in a bundle carries a date or a random id, so the
 same project always gives the same bytes.
@@ -12,9 +12,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
-from ..export.drawing import Drawing
-from ..export.layers import profile as get_profile
-from ..export.writer import OutputSet
+from ..formats.drawing import Drawing
+from ..formats.layers import profile as get_profile
+from ..formats.writer import OutputSet
 from ..pattern.layout import PRINTED_SIDE_NOTE
 from .nesting import Item, Layout, nest
 from .parts import Part, PartGroup, resolve_groups
@@ -69,8 +69,8 @@ def _items(parts: list[Part]) -> list[Item]:
 def build_bundle(project: Project, extra_groups: tuple[PartGroup, ...] = (), command: str = "build",
                  progress: Callable[[str], None] | None = None) -> Build:
     """Resolve, nest, draw and render the whole job; nothing is written yet."""
-    from ..export.dxf import drawing_to_dxf
-    from ..export.svg import drawing_to_svg
+    from ..formats.dxf import drawing_to_dxf
+    from ..formats.svg import drawing_to_svg
 
     say = progress or (lambda _msg: None)
     opt, machine = project.output, project.machine

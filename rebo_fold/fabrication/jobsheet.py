@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import SpecError
-from ..export.layers import CUT_ORDER, Operation, profile as get_profile
+from ..formats.layers import CUT_ORDER, Operation, profile as get_profile
 from ..pattern.layout import CLASSES, PRINTED_SIDE_NOTE, CreasePattern
 
 CLASS_TEXT = {

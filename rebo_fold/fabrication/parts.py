@@ -18,8 +18,8 @@ from typing import Any, Callable
 import numpy as np
 
 from ..errors import SpecError
-from ..export.drawing import CHAR_WIDTH, Drawing, DrawOptions
-from ..export.layers import Operation, Profile, profile as get_profile
+from ..formats.drawing import CHAR_WIDTH, Drawing, DrawOptions
+from ..formats.layers import Operation, Profile, profile as get_profile
 from .project import Machine, Material, OutputOptions, PartEntry, Project, check_name, rekey
 
 

@@ -16,8 +16,8 @@ from typing import Iterable
 import numpy as np
 
 from .. import __version__
-from ..export.drawing import Drawing
-from ..export.layers import CUT_ORDER, PROFILES, Operation
+from ..formats.drawing import Drawing
+from ..formats.layers import CUT_ORDER, PROFILES, Operation
 from .tiles import Tile, alignment_marks, tile_grid
 
 PT = 72.0 / 25.4            # points per mm

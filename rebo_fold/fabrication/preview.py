@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from ..export.drawing import Drawing
+from ..formats.drawing import Drawing
 
 
 def sheet_png(drawing: Drawing, width_px: int = 1200) -> bytes:
     """The sheet on white: black cuts, red mountains, blue valleys, orange glue area, grey sheet edge."""
     from matplotlib.patches import Rectangle
 
-    from ..export.png import PREVIEW_COLOURS
+    from ..formats.png import PREVIEW_COLOURS
     from .pdf import RC, _mm_axes, _mpl, draw_drawing, figure_png
 
     matplotlib, Figure = _mpl()

@@ -1,6 +1,6 @@
 """One sheet as one Drawing: every placed part moved (and turned) onto the sheet.
 
-The result is an ordinary ``export.drawing.Drawing``, so SVG and DXF come
+The result is an ordinary ``formats.drawing.Drawing``, so SVG and DXF come
 from the same ``drawing_to_svg`` / ``drawing_to_dxf`` as single patterns,
 with the same layers and colours; ``Drawing.ordered`` puts the whole sheet
 in cut order (labels and scores of every part first, glue marks, inner
@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..export.drawing import Drawing, Path2D, Text
-from ..export.layers import Operation, Profile
+from ..formats.drawing import Drawing, Path2D, Text
+from ..formats.layers import Operation, Profile
 from ..pattern.layout import PRINTED_SIDE_NOTE
 from .nesting import Layout, Placement, check_separation
 from .parts import CHAR_WIDTH, Part

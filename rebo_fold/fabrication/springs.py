@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..errors import SpecError
-from ..export.drawing import build_drawing, spec_label
+from ..formats.drawing import build_drawing, spec_label
 from ..pattern.double import DoubleSpec
 from ..pattern.layout import PRINTED_SIDE_NOTE, build_pattern
 from ..pattern.presets import preset as get_preset

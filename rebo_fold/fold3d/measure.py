@@ -57,13 +57,3 @@ def measurements(folded, solid=None, areal_density: float = AREAL_DENSITY_G_M2) 
         out["sheet_volume_mm3"] = solid.expected_volume
         out["solid_caps"] = solid.caps
     return out
-
-
-def format_measurements(m: dict[str, Any]) -> str:
-    lines = [f"{m['part']}:"]
-    for key, value in m.items():
-        if key == "part":
-            continue
-        text = f"{value:.4g}" if isinstance(value, float) else str(value)
-        lines.append(f"  {key:<26}{text}")
-    return "\n".join(lines)

@@ -55,34 +55,3 @@ def design_report(design: ReboSpec | DoubleSpec) -> dict[str, Any]:
                            for k, v in clearance_profile(design.outer, design.inner).items()}},
         }
     return {"kind": "single", "single": spec_report(design)}
-
-
-def format_report(report: dict[str, Any]) -> str:
-    """A two- or three-column text table of a design report."""
-    names = ["outer", "inner"] if report["kind"] == "double" else ["single"]
-    cols = [report[n] for n in names]
-    lines = [f"{'quantity':<24}" + "".join(f"{n:>14}" for n in names)]
-
-    def row(label: str, values: list[Any]) -> None:
-        cells = "".join(f"{v:>14.4f}" if isinstance(v, float) else f"{v!s:>14}" for v in values)
-        lines.append(f"{label:<24}{cells}")
-
-    for key in cols[0]["spec"]:
-        row(key, [c["spec"][key] for c in cols])
-    lines.append("")
-    for key in cols[0]["derived"]:
-        row(key, [c["derived"][key] for c in cols])
-    lines.append("")
-    classes = sorted({k for c in cols for k in c["fold_angles_deg"]})
-    for key in classes:
-        row(f"fold {key} [deg]", [",".join(f"{a:g}" for a in c["fold_angles_deg"].get(key, [])) or "-"
-                                  for c in cols])
-    if report["kind"] == "double":
-        lines.append("")
-        row("nesting clearance_mm", [report["nesting"]["clearance_mm"], ""])
-        row("nesting required_mm", [report["nesting"]["required_mm"], ""])
-    lines.append("")
-    lines.append(cols[0]["printed_side"])
-    for n, c in zip(names, cols):
-        lines.extend(f"warning ({n}): {w}" for w in c["warnings"])
-    return "\n".join(lines)

@@ -112,24 +112,28 @@ def render_3mf(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> b
     return buf.getvalue()
 
 
-def render_glb(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> bytes:
-    """Binary glTF: metres, +Y up; one coloured node per layer."""
+def to_gltf_frame(vertices_mm: Any) -> np.ndarray:
+    """Toolkit frame (mm, z up) to glTF's (metres, +Y up): (x, y, z) -> (x, z, -y) / 1000."""
+    return np.asarray(vertices_mm, dtype=float) @ Z_UP_TO_Y_UP.T * GLB_SCALE
+
+
+def glb_scene(pieces: list[tuple[str, Any, tuple[int, int, int, int]]]) -> bytes:
+    """Binary glTF of (name, mesh in mm, RGBA colour) pieces: one coloured node each, metres, +Y up."""
     import trimesh
 
     scene = trimesh.Scene()
-    for name, mesh in _named_meshes(obj, solid, caps):
-        m = trimesh.Trimesh(np.asarray(mesh.vertices) @ Z_UP_TO_Y_UP.T * GLB_SCALE, mesh.faces, process=False)
-        m.visual = trimesh.visual.ColorVisuals(m, face_colors=LAYER_COLOURS.get(name, (180, 180, 180, 255)))
+    for name, mesh, colour in pieces:
+        m = trimesh.Trimesh(to_gltf_frame(mesh.vertices), mesh.faces, process=False)
+        m.visual = trimesh.visual.ColorVisuals(m, face_colors=colour)
         scene.add_geometry(m, node_name=name, geom_name=name)
     scene.metadata.update({"units": "m", "up": "+Y", "source_units": "mm", "generator": f"rebo_fold {__version__}"})
     return trimesh.exchange.gltf.export_glb(scene)
 
 
-def render_preview(obj: Any, **options: Any) -> bytes:
-    """PNG preview of the folded state (several views); see ``fold3d.preview``."""
-    from ..fold3d.preview import render_png
-
-    return render_png(obj, **options)
+def render_glb(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> bytes:
+    """Binary glTF: metres, +Y up; one coloured node per layer."""
+    return glb_scene([(name, mesh, LAYER_COLOURS.get(name, (180, 180, 180, 255)))
+                      for name, mesh in _named_meshes(obj, solid, caps)])
 
 
 # For the manifest: what each format's numbers mean.

@@ -15,16 +15,16 @@ from .writer import atomic_write
 
 # suffix -> (module, function).  Add a format by adding a line here.
 REGISTRY: dict[str, tuple[str, str]] = {
-    "svg": ("rebo_fold.export.svg", "render_svg"),
-    "dxf": ("rebo_fold.export.dxf", "render_dxf"),
-    "fold": ("rebo_fold.export.fold", "render_fold"),
-    "png": ("rebo_fold.export.png", "render_png"),
-    "stl": ("rebo_fold.export.mesh3d", "render_stl"),
-    "3mf": ("rebo_fold.export.mesh3d", "render_3mf"),
-    "obj": ("rebo_fold.export.mesh3d", "render_obj"),
-    "ply": ("rebo_fold.export.mesh3d", "render_ply"),
-    "glb": ("rebo_fold.export.mesh3d", "render_glb"),
-    "png3d": ("rebo_fold.export.mesh3d", "render_preview"),   # folded-state preview (a .png file)
+    "svg": ("rebo_fold.formats.svg", "render_svg"),
+    "dxf": ("rebo_fold.formats.dxf", "render_dxf"),
+    "fold": ("rebo_fold.formats.fold", "render_fold"),
+    "png": ("rebo_fold.formats.png", "render_png"),
+    "stl": ("rebo_fold.formats.mesh3d", "render_stl"),
+    "3mf": ("rebo_fold.formats.mesh3d", "render_3mf"),
+    "obj": ("rebo_fold.formats.mesh3d", "render_obj"),
+    "ply": ("rebo_fold.formats.mesh3d", "render_ply"),
+    "glb": ("rebo_fold.formats.mesh3d", "render_glb"),
+    "png3d": ("rebo_fold.formats.fold_preview", "render_png"),   # folded-state preview (a .png file)
 }
 
 

@@ -28,7 +28,8 @@ def _progress(note: Callable[[str], None] | None, text: str) -> None:
 def robot_outputs(robot: RobotSpec, *, preview: bool = True, options: DrawOptions | None = None,
                   note: Callable[[str], None] | None = None) -> OutputSet:
     """Render every file of ``robot``; nothing is written until ``commit``."""
-    from ..assembly.bom import bom_json, bom_markdown, build_bom
+    from ..assembly.bom import build_bom
+    from .bom import bom_json, bom_markdown
     from ..assembly.checks import require, robot_checks, stroke_report
     from ..assembly.plates import plate_layout, tabbed_patterns
     from ..assembly.pulley import pulley_mesh
@@ -76,7 +77,8 @@ def robot_outputs(robot: RobotSpec, *, preview: bool = True, options: DrawOption
 
     if preview:
         _progress(note, "assembly preview")
-        from ..assembly.preview import assembly_parts, glb_bytes, preview_png
+        from ..assembly.preview import assembly_parts
+        from .robot_preview import glb_bytes, preview_png
 
         parts = assembly_parts(robot, patterns, plates, pulley)
         out.add("assembly.glb", glb_bytes(parts), format="glb", part="assembly", profile="-",

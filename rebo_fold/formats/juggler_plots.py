@@ -71,7 +71,7 @@ def workspace_png(params, edges, mesh=None, paths=(), title: str | None = None, 
 
 def tracking_png(traj, measured_t=None, measured_points=None, dpi: int = 100) -> bytes:
     """Commanded path in its plane (and a measurement if given), plus the motor angles over time."""
-    from .trajectory import PLANES
+    from ..assembly.trajectory import PLANES
 
     fig = _figure(9.0, 3.8)
     ax1, ax2 = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)

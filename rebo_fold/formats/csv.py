@@ -1,0 +1,53 @@
+"""CSV tables of the juggler: motor commands, bounces, the return map, boundary tests (mm, s, deg)."""
+
+from __future__ import annotations
+
+import io
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+TRAJECTORY_HEADER = ("t_s", "x_mm", "y_mm", "z_mm", "l1_mm", "l2_mm", "l3_mm",
+                     "theta1_deg", "theta2_deg", "theta3_deg")
+
+
+def trajectory_csv(traj: Any, decimals: int = 6) -> str:
+    """One row per command sample: time, position, actuator lengths, motor angles."""
+    table = np.column_stack([traj.t, traj.points, traj.lengths, traj.motor_angles])
+    buf = io.StringIO()
+    buf.write(",".join(TRAJECTORY_HEADER) + "\n")
+    np.savetxt(buf, table, delimiter=",", fmt=f"%.{decimals}f")
+    return buf.getvalue()
+
+
+def bounces_csv(run: Any) -> str:
+    """One row per bounce; flags as 0/1, nan where a captured ball has no value."""
+    from ..assembly.juggling import BOUNCE_COLUMNS
+
+    head = "bounce," + ",".join(name + suffix for name, suffix in BOUNCE_COLUMNS) + "\n"
+    rows = []
+    for i, b in enumerate(run.bounces, 1):
+        cells = [f"{int(v)}" if isinstance(v, bool) else f"{v:.6f}" for v in b.as_dict().values()]
+        rows.append(f"{i}," + ",".join(cells) + "\n")
+    return head + "".join(rows)
+
+
+def return_map_csv(heights: np.ndarray, next_heights: np.ndarray) -> str:
+    return "apex_mm,next_apex_mm\n" + "".join(f"{h:.6f},{q:.6f}\n" for h, q in zip(heights, next_heights))
+
+
+def apex_csv(precompressions: np.ndarray, apexes: Mapping[str, np.ndarray],
+             beyond: Mapping[str, np.ndarray]) -> str:
+    """Steady apex per ball against pre-compression, with a flag where the hit leaves the Hookean range."""
+    head = "precompression_mm," + ",".join(f"{n}_apex_mm,{n}_beyond_hookean" for n in apexes) + "\n"
+    return head + "".join(f"{p:.6f}," + ",".join(f"{apexes[n][i]:.6f},{int(beyond[n][i])}" for n in apexes)
+                          + "\n" for i, p in enumerate(precompressions))
+
+
+def boundary_csv(edges: Sequence[Mapping[str, Any]], motor_angles: Sequence[np.ndarray]) -> str:
+    """The workspace's 12 boundary edges: lengths, points and motor angles per sample."""
+    lines = ["edge,moving_leg,l1_mm,l2_mm,l3_mm,x_mm,y_mm,z_mm,theta1_deg,theta2_deg,theta3_deg"]
+    for i, (e, angles) in enumerate(zip(edges, motor_angles), 1):
+        for row in np.column_stack([e["lengths"], e["points"], angles]):
+            lines.append(f"{i},{e['moving']}," + ",".join(f"{v:.6f}" for v in row))
+    return "\n".join(lines) + "\n"
