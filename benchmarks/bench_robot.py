@@ -24,7 +24,7 @@ def main() -> None:
     from rebo_fold.assembly.pulley import pulley_mesh
     from rebo_fold.assembly.robot import RobotSpec
     from rebo_fold.formats.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
-    from rebo_fold.formats.robot_bundle import robot_outputs
+    from rebo_fold.jobs import robot as robot_job
 
     robot = RobotSpec()
     patterns = tabbed_patterns(robot)
@@ -42,7 +42,7 @@ def main() -> None:
         ("assembly parts", lambda: assembly_parts(robot, patterns, plates, pulley)),
         ("assembly GLB", lambda: glb_bytes(parts)),
         ("assembly PNG", lambda: preview_png(parts)),
-        ("all files in memory", lambda: robot_outputs(robot)),
+        ("all files in memory", lambda: robot_job(robot)),
     ]
     print(f"{'stage':<32}{'ms':>9}")
     for name, fn in stages:

@@ -11,8 +11,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rebo_fold.formats.writer import atomic_write
-from rebo_fold.fabrication.bundle import build_bundle
+from rebo_fold import jobs
+from rebo_fold.outputs import atomic_write, write_result
 from rebo_fold.fabrication.pdf import figure_png, tile_figure
 from rebo_fold.fabrication.preview import sheet_png
 from rebo_fold.fabrication.project import load_project
@@ -28,7 +28,8 @@ def main() -> None:
     ap.add_argument("--force", action="store_true", help="overwrite an existing bundle")
     args = ap.parse_args()
     project = load_project(HERE / "project.toml")
-    build = build_bundle(project, progress=lambda m: print("build:", m))
+    result = jobs.build(project, progress=lambda m: print("build:", m))
+    build = result.values
     sheet = build.sheets[0]
     atomic_write(IMG / "fabrication-sheet.png", sheet_png(sheet.drawing, width_px=1400))
     opt = project.output
@@ -43,7 +44,7 @@ def main() -> None:
         print(f"{material}: {layout.sheet_count} sheet(s), {len(layout.placements)} parts, "
               f"nesting {layout.strategy}")
     if args.out:
-        print(build.outputs.commit(args.out, force=args.force))
+        print(write_result(result, args.out, force=args.force))
 
 
 if __name__ == "__main__":

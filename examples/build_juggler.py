@@ -20,45 +20,23 @@ from rebo_fold.assembly.pulley import pulley_mesh
 from rebo_fold.assembly.robot import RobotSpec
 from rebo_fold.formats.drawing import build_drawing
 from rebo_fold.formats.plate2d import plate_drawing, render_plate_png
-from rebo_fold.formats.robot_bundle import fix_glue_mark, robot_outputs
-from rebo_fold.formats.writer import atomic_write
+from rebo_fold import jobs
+from rebo_fold.formats import render
+from rebo_fold.outputs import atomic_write, write_result
 
 ROOT = Path(__file__).resolve().parent.parent
 IMG = ROOT / "docs" / "img"
 
 
 def spring_png(pat, dpi: int = 90) -> bytes:
-    """The tabbed pattern as drawn for the laser (mountain red, valley blue, cut black)."""
-    import io
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib.collections import LineCollection
-    from matplotlib.figure import Figure
-
-    drawing = fix_glue_mark(build_drawing(pat, "laser"), pat)
-    colours = {"cut": "#000000", "mountain": "#d62728", "valley": "#1f5fd6", "glue": "#ff8c00"}
-    scale = 7.0 / max(drawing.width, drawing.height)
-    fig = Figure(figsize=(drawing.width * scale, drawing.height * scale))
-    ax = fig.add_axes([0, 0, 1, 1])
-    for op, colour in colours.items():
-        segs = [list(p.points) + ([p.points[0]] if p.closed else []) for p in drawing.paths if p.op.value == op]
-        ax.add_collection(LineCollection(segs, colors=colour, linewidths=0.7,
-                                         linestyles="dotted" if op == "glue" else "solid"))
-    ax.set_xlim(0, drawing.width)
-    ax.set_ylim(0, drawing.height)
-    ax.set_aspect("equal")
-    ax.axis("off")
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
-    return buf.getvalue()
+    """The tabbed pattern as drawn for the laser (PNG preview colours)."""
+    return render(build_drawing(pat, "laser"), "png", dpi=dpi)
 
 
 def main() -> None:
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "build" / "juggler"
     robot = RobotSpec()                                  # d = 35 mm, r_p = 10 mm, the juggler preset
-    manifest = robot_outputs(robot).commit(out, force=True)
+    manifest = write_result(jobs.robot(robot), out, force=True)
     print(f"wrote {manifest}")
 
     patterns = tabbed_patterns(robot)                    # outer and inner layer, with mounting tabs

@@ -21,7 +21,7 @@ from rebo_fold.assembly import trajectory as tr
 from rebo_fold.assembly.juggling import BALLS, JugglingModel, simulate
 from rebo_fold.assembly.params import JugglerParams
 from rebo_fold.assembly.workspace import boundary_edges, boundary_mesh, summarize
-from rebo_fold.formats.writer import atomic_write
+from rebo_fold.outputs import atomic_write
 
 IMG = Path(__file__).resolve().parent.parent / "docs" / "img"
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from rebo_fold.formats import render
 from rebo_fold.formats.figures import parameter_figure
-from rebo_fold.formats.writer import atomic_write
+from rebo_fold.outputs import atomic_write
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec

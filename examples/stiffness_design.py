@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rebo_fold.formats.writer import atomic_write
+from rebo_fold.outputs import atomic_write
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness import PAPER_LAW, design, force_stroke, predict, robot_stiffness

@@ -85,7 +85,7 @@ def multi_sheet_build():
 
 def test_written_svg_and_dxf_parts_do_not_overlap_or_leave_the_sheet(multi_sheet_build):
     b = multi_sheet_build
-    files = {rel: data for rel, data, _ in b.outputs.files}
+    files = {f.path: f.data for f in b.outputs.files}
     assert len(b.sheets) >= 2
     n_outlines = 0
     for sh in b.sheets:
@@ -153,7 +153,7 @@ def test_perforated_scores_stay_on_their_parts():
                                  "parts": [{"preset": "juggler-outer", "count": 2}],
                                  "output": {"formats": ["svg"], "jobsheet": False}})
     b = build_bundle(project)
-    data = next(d for r, d, _ in b.outputs.files if r.endswith(".svg"))
+    data = next(f.data for f in b.outputs.files if f.path.endswith(".svg"))
     w, h, outlines, lines = svg_geometry(data)
     check_sheet(outlines, lines, w, h, margin=10, gap=3)
     dashes = [line.length for line in lines if len(line.coords) == 2]

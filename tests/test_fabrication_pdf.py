@@ -58,8 +58,8 @@ def juggler_build():
 
 def test_true_size_and_tiled_pdfs_have_the_expected_pages(juggler_build):
     project, b = juggler_build
-    files = {rel: data for rel, data, _ in b.outputs.files}
-    meta = {rel: m for rel, _, m in b.outputs.files}
+    files = {f.path: f.data for f in b.outputs.files}
+    meta = {f.path: f.meta for f in b.outputs.files}
     assert b.sheets
     for sh in b.sheets:
         pages = pdf_pages(files[sh.files["pdf"]])
@@ -76,18 +76,18 @@ def test_true_size_and_tiled_pdfs_have_the_expected_pages(juggler_build):
 def test_second_build_is_byte_identical(juggler_build):
     project, first = juggler_build
     second = build_bundle(project)
-    assert [(r, d) for r, d, _ in first.outputs.files] == [(r, d) for r, d, _ in second.outputs.files]
+    assert [(f.path, f.data) for f in first.outputs.files] == [(f.path, f.data) for f in second.outputs.files]
     assert first.outputs.extra == second.outputs.extra
 
 
 def test_job_sheet_lists_materials_operations_folding_and_stiffness(juggler_build):
     _, b = juggler_build
-    text = next(d for r, d, _ in b.outputs.files if r.endswith("jobsheet.md")).decode()
+    text = next(f.data for f in b.outputs.files if f.path.endswith("jobsheet.md")).decode()
     for needle in ("OUTSIDE of the tube", "| yupo | 0.2 |", "| 1 | LABEL |", "| 5 | CUT | #FF0000 |",
                    "Folding order", "glue area", "Slide the inner tube", "predicted stiffness: 1037 N/m"):
         assert needle in text, needle
     # part masses come from the outline areas and the areal density
     area = sum(p.area * p.count for p in b.parts.values())
     assert f"| {area * 1e-6 * 250:.1f} |" in text
-    pdf = next(d for r, d, _ in b.outputs.files if r.endswith("jobsheet.pdf"))
+    pdf = next(f.data for f in b.outputs.files if f.path.endswith("jobsheet.pdf"))
     assert len(pdf_pages(pdf)) >= 1

@@ -13,7 +13,8 @@ import trimesh
 
 from fold3d_grid import make
 from rebo_fold.formats import REGISTRY, export, render
-from rebo_fold.formats.mesh3d import GLB_SCALE, MESH_FORMATS, fold_outputs
+from rebo_fold.formats.mesh3d import GLB_SCALE, MESH_FORMATS
+from rebo_fold.jobs import fold as fold_job
 from rebo_fold.fold3d import fold, solidify
 from rebo_fold.pattern.presets import preset
 
@@ -142,10 +143,10 @@ def test_export_by_suffix(tmp_path, small):
     _same_bounds(trimesh.load(path), small.mesh)
 
 
-def test_fold_outputs_manifest_entries(juggler):
-    outputs, report = fold_outputs(preset("juggler"), formats=("stl", "glb", "fold"), preview=False,
-                                   stem="juggler")
-    names = {rel: meta for rel, _, meta in outputs.files}
+def test_fold_job_manifest_entries(juggler):
+    result = fold_job(preset("juggler"), formats=("stl", "glb", "fold"), preview=False, stem="juggler")
+    report = result.report["measurements"]
+    names = {f.path: f.meta for f in result.files}
     assert set(report) == {"outer", "inner", "assembly"}
     assert {"juggler-outer.stl", "juggler-outer-solid.stl", "juggler-outer-folded.fold",
             "juggler-assembly.glb", "juggler-assembly-solid.glb"} <= set(names)

@@ -7,13 +7,13 @@ import json
 import pytest
 
 from rebo_fold import preset, write_patterns
-from rebo_fold.formats.writer import OutputSet
+from rebo_fold.outputs import OutputError, OutputSet, write_result
 
 
 def test_commit_writes_files_and_manifest(tmp_path):
     out = OutputSet("test")
     out.add("a/b.txt", "hello", format="txt", part="x", profile="-")
-    manifest = out.commit(tmp_path)
+    manifest = write_result(out.result({}, None), tmp_path)
     assert (tmp_path / "a" / "b.txt").read_text() == "hello"
     data = json.loads(manifest.read_text())
     assert data["files"] == [{"path": "a/b.txt", "format": "txt", "part": "x", "profile": "-"}]
@@ -24,8 +24,8 @@ def test_paths_outside_the_folder_are_refused_before_anything_is_written(tmp_pat
     out = OutputSet("test")
     out.add("ok.txt", "1")
     out.add("../escape.txt", "2")
-    with pytest.raises(FileExistsError, match="leaves the output folder"):
-        out.commit(tmp_path / "o")
+    with pytest.raises(OutputError, match="leaves the output folder"):
+        write_result(out.result({}, None), tmp_path / "o")
     assert not (tmp_path / "escape.txt").exists() and not (tmp_path / "o" / "ok.txt").exists()
 
 
@@ -34,10 +34,10 @@ def test_existing_files_are_kept_without_force(tmp_path):
     out = OutputSet("test")
     out.add("new.txt", "n")
     out.add("f.txt", "new")
-    with pytest.raises(FileExistsError, match="--force"):
-        out.commit(tmp_path)
+    with pytest.raises(OutputError, match="--force"):
+        write_result(out.result({}, None), tmp_path)
     assert (tmp_path / "f.txt").read_text() == "old" and not (tmp_path / "new.txt").exists()
-    out.commit(tmp_path, force=True)
+    write_result(out.result({}, None), tmp_path, force=True)
     assert (tmp_path / "f.txt").read_text() == "new"
 
 

@@ -42,19 +42,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from enum import Enum
 
 import numpy as np
 
+from ..choices import Separation
 from ..errors import SpecError
 from .params import JugglerParams
 
 GRAVITY = 9.81   # m/s²
-
-
-class Separation(str, Enum):
-    REST_LENGTH = "rest-length"
-    ZERO_FORCE = "zero-force"
 
 
 @dataclass(frozen=True)

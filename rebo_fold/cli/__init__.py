@@ -26,18 +26,33 @@ class _ReboGroup(TyperGroup):
 
     def invoke(self, ctx):  # type: ignore[override]
         try:
-            from typer._click.exceptions import UsageError   # newer typer ships its own click
+            from typer._click.exceptions import BadParameter, UsageError   # newer typer ships its own click
         except ImportError:  # pragma: no cover
-            from click.exceptions import UsageError
+            from click.exceptions import BadParameter, UsageError
+
+        from ..outputs.write import OutputError
 
         try:
             return super().invoke(ctx)
-        except (SpecError, UserError, FileExistsError) as exc:
+        except (SpecError, UserError, OutputError, FileExistsError) as exc:
             typer.echo(f"rebo: error: {exc}", err=True)
+            raise typer.Exit(2) from None
+        except BadParameter as exc:        # typer's parsing of one flag: name the flag first, as ours do
+            typer.echo(f"rebo: error: {_bad_parameter(exc)}".replace("\n", " "), err=True)
             raise typer.Exit(2) from None
         except UsageError as exc:          # typer's own parsing: keep it to one line too
             typer.echo(f"rebo: error: {exc.format_message()}".replace("\n", " "), err=True)
             raise typer.Exit(2) from None
+
+
+def _bad_parameter(exc) -> str:
+    """``--kind: 'triple' is not one of 'single', 'double', 'both'`` (the flag, then what is wrong)."""
+    param = exc.param
+    names = getattr(param, "opts", None) or []
+    hint = names[0] if names else (exc.param_hint if isinstance(exc.param_hint, str) else
+                                   param.human_readable_name if param is not None else "value")
+    message = str(exc.message).removeprefix("Value error, ").rstrip(".")
+    return f"{hint}: {message}"
 
 
 app = typer.Typer(

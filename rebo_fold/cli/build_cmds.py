@@ -2,34 +2,15 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Optional
 
 import typer
 
-from ..errors import SpecError
 from . import app
-from .spec_options import (BaseSideOpt, ConeAngleOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, overrides, resolve)
-
-
-def _progress(msg: str) -> None:
-    typer.echo(f"rebo: build: {msg}", err=True)
-
-
-def _changed(obj: Any, flags: dict[str, tuple[str, Any]]) -> Any:
-    """``obj`` with the given fields replaced; errors name the command-line flag."""
-    changes = {k: v for k, (_, v) in flags.items() if v is not None}
-    if not changes:
-        return obj
-    try:
-        return replace(obj, **changes)
-    except SpecError as exc:
-        flag = flags.get(exc.parameter, (exc.parameter, None))[0]
-        from ..fabrication.project import rekey
-
-        raise rekey(SpecError(flag, str(exc)[len(exc.parameter) + 2:]), "") from None
+from .spec_options import (BaseSideOpt, ConeAngleOpt, ForceOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
+                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, print_files, say,
+                           write_bundle)
 
 
 @app.command()
@@ -53,49 +34,24 @@ def build(
     overlap: Annotated[Optional[float], typer.Option("--overlap", help="Overlap of tiled pages, mm.")] = None,
     fmt: Annotated[Optional[str], typer.Option("--format", help="Comma list of svg,dxf,pdf,tiled,png.")] = None,
     out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("build"),
-    force: Annotated[bool, typer.Option("--force", help="Overwrite existing files.")] = False,
+    force: ForceOpt = False,
     zip_: Annotated[bool, typer.Option("--zip", help="Also write one .zip of the whole bundle.")] = False,
 ) -> None:
     """Nest every part on the cutter's sheets and write SVG, DXF, true-size and tiled PDFs, a job sheet
     and a manifest (mm)."""
-    from ..fabrication.bundle import build_bundle
-    from ..fabrication.project import load_project, project_for_design
+    from .. import jobs
+    from ..jobs.fabricate import project_from
+    from ..jobs.inputs import overrides
 
-    changes = overrides(n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-                        base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness,
-                        glue_tab=glue_tab)
-    if project_file is not None:
-        if preset or spec or changes or count != 1:
-            given = "--preset" if preset else "--spec" if spec else "--count" if count != 1 else "spec flags"
-            raise SpecError(given, "cannot be combined with a project file", "put the part in the project's [[parts]]")
-        project = load_project(project_file)
-    else:
-        if count < 1:
-            raise SpecError("--count", f"= {count} must be >= 1", "--count 1")
-        project = project_for_design(resolve(preset, spec, changes), preset or "rebo", count)
-    perforation = None
-    if perforate is not None:
-        try:
-            perforation = tuple(float(v) for v in perforate.split("/"))
-        except ValueError:
-            raise SpecError("--perforate", f"= {perforate!r} is not CUT/BRIDGE in mm", "--perforate 2/1") from None
-    machine = _changed(project.machine, {"bed": ("--bed", bed), "profile": ("--profile", profile),
-                                         "kerf": ("--kerf", kerf), "perforation": ("--perforate", perforation),
-                                         "margin": ("--margin", margin), "gap": ("--gap", gap)})
-    formats = tuple(f.strip().lower() for f in fmt.split(",") if f.strip()) if fmt is not None else None
-    output = _changed(project.output, {"tile_paper": ("--paper", paper), "tile_overlap": ("--overlap", overlap),
-                                       "formats": ("--format", formats), "zip": ("--zip", True if zip_ else None)})
-    try:
-        project = replace(project, machine=machine, output=output)
-    except SpecError as exc:
-        raise SpecError(exc.parameter, str(exc)[len(exc.parameter) + 2:]) from None
-    result = build_bundle(project, progress=_progress)
-    manifest = result.outputs.commit(out, force=force)
-    for rel, data, meta in result.outputs.files:
-        typer.echo(f"{out / rel}  ({meta.get('format')}, {len(data)} bytes)")
-    typer.echo(f"{manifest}  (manifest)")
-    for material, layout in result.layouts.items():
-        mine = [s for s in result.sheets if s.material == material]
-        use = 100 * sum(s.parts_area for s in mine) / (len(mine) * layout.sheet.width * layout.sheet.height)
-        typer.echo(f"{material}: {layout.sheet_count} sheet(s) of {layout.sheet.width:g} x {layout.sheet.height:g} mm, "
-                   f"{len(layout.placements)} part(s), material use {use:.1f} %")
+    project = project_from(project_file, preset=preset, spec_file=spec, count=count, bed=bed, profile=profile,
+                           kerf=kerf, perforate=perforate, margin=margin, gap=gap, paper=paper, overlap=overlap,
+                           formats=fmt, zip=zip_,
+                           changes=overrides(n_sides=sides, n_layers=layers, layer_height=layer_height,
+                                             cone_angle=cone_angle, base_side=base_side, tuck=tuck,
+                                             theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
+    result = jobs.build(project, progress=lambda msg: say(f"build: {msg}"))
+    print_files(result, out, write_bundle(result, out, force), "format")
+    for row in result.report["summary"]:
+        w, h = row["sheet_mm"]
+        typer.echo(f"{row['material']}: {row['sheets']} sheet(s) of {w:g} x {h:g} mm, "
+                   f"{row['parts']} part(s), material use {row['use_percent']:.1f} %")

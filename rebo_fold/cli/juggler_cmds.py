@@ -6,26 +6,23 @@ are imported inside the command functions so ``rebo --help`` stays fast.
 
 from __future__ import annotations
 
-import json
-import math
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import TYPE_CHECKING, Annotated, Any, Optional
 
 import typer
 
+from ..choices import Ball, Plane, Separation
 from ..errors import SpecError
-from . import UserError, app
-from .spec_options import check_output_file
+from . import app
+from .spec_options import ForceOpt, JsonOpt, echo_json, say
 
-UNITS = {"length": "mm", "volume": "mm^3", "time": "s", "angle": "deg", "velocity": "mm/s",
-         "mass": "kg", "stiffness": "N/m", "damping": "N*s/m", "energy": "J", "power": "W"}
+if TYPE_CHECKING:  # pragma: no cover
+    from ..outputs import JobResult
 
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
 PlotOpt = Annotated[Optional[Path], typer.Option("--plot", help="Write a PNG figure to this file.", dir_okay=False)]
 CsvOpt = Annotated[Optional[Path], typer.Option("--csv", help="Write the data as CSV to this file.", dir_okay=False)]
 OutOpt = Annotated[Optional[Path], typer.Option("--out", help="Write every output (+ manifest.json) to this folder.",
                                                 file_okay=False)]
-ForceOpt = Annotated[bool, typer.Option("--force", help="Overwrite existing files.")]
 DOpt = Annotated[float, typer.Option("--d", help="Plate circumradius d, mm.")]
 LMaxOpt = Annotated[float, typer.Option("--l-max", help="Actuator rest length l_max (motor zero), mm.")]
 LMinOpt = Annotated[Optional[float], typer.Option("--l-min", help="Shortest actuator length, mm [66].")]
@@ -35,45 +32,12 @@ TorqueOpt = Annotated[Optional[float], typer.Option("--torque-limit",
                                                     help="Motor torque limit tau_c, N*m: sets l_min = l_max - "
                                                          "(tau_c/r_p)/K_s.")]
 
-
-def _robot(d: float, l_max: float, l_min: float | None, pulley_radius: float, stiffness: float,
-           torque_limit: float | None):
-    from ..assembly.params import JugglerParams
-
-    common = dict(d=d, l_max=l_max, pulley_radius=pulley_radius, spring_stiffness=stiffness)
-    if torque_limit is not None:
-        if l_min is not None:
-            raise SpecError("--torque-limit", "cannot be combined with --l-min (it sets l_min)", "one of them")
-        return JugglerParams.from_torque_limit(torque_limit, **common)
-    return JugglerParams(l_min=66.0 if l_min is None else l_min, **common)
+SUFFIXES = {"plot": (".png",), "csv": (".csv",), "mesh": (".stl", ".glb")}
 
 
-def _write_file(path: Path, data: bytes | str, force: bool, suffixes: tuple[str, ...], flag: str) -> None:
-    """One output file, atomically; never overwrites without --force."""
-    from ..formats.writer import atomic_write
-
-    check_output_file(path, force, suffixes, flag)
-    atomic_write(path, data.encode() if isinstance(data, str) else data)
-
-
-def _clean(obj):
-    """JSON-safe: NaN/inf → None, numpy scalars → floats."""
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if hasattr(obj, "item") and not isinstance(obj, (str, bytes)):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
+def _read_text(path: Path | None, flag: str) -> str | None:
+    if path is None:
         return None
-    return obj
-
-
-def _echo_json(payload: dict) -> None:
-    typer.echo(json.dumps(_clean({"units": UNITS, **payload}), indent=1, allow_nan=False))
-
-
-def _read_text(path: Path, flag: str) -> str:
     if not path.is_file():
         raise SpecError(flag, f"file {path} not found", "a path to a CSV file")
     try:
@@ -82,14 +46,37 @@ def _read_text(path: Path, flag: str) -> str:
         raise SpecError(flag, f"{path} is not a text CSV file", "a UTF-8 CSV file") from None
 
 
+def _check(singles: dict[str, Path | None], out: Path | None, force: bool) -> None:
+    """Refuse every single output file (name, folder, existing) before any work is done."""
+    from ..outputs import check_file
+
+    for role, path in singles.items():
+        if path is not None:
+            check_file(path, force, SUFFIXES[role], f"--{role}")
+
+
+def _write(result: "JobResult[Any]", singles: dict[str, Path | None], out: Path | None, force: bool) -> None:
+    """The single files the flags name, then the bundle (its clashes checked before any file is written)."""
+    from ..outputs import check_result, write_file, write_result
+
+    if out is not None:
+        check_result(result, out, force)
+    for role, path in singles.items():
+        if path is not None:
+            key = f"mesh.{path.suffix.lower().lstrip('.')}" if role == "mesh" else role
+            write_file(path, result.file(key).data, force, SUFFIXES[role], f"--{role}")
+    if out is not None:
+        manifest = write_result(result, out, force)
+        say(f"wrote {len(result.bundle)} files and {manifest.name} to {out}")
+
+
+def _params(d, l_max, l_min, pulley_radius, stiffness, torque_limit):
+    from ..jobs.juggler import juggler_params
+
+    return juggler_params(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
+
+
 # --------------------------------------------------------------------------- workspace
-
-def _boundary_csv(params, edges) -> str:
-    from ..assembly.kinematics import lengths_to_motor_angles
-    from ..formats.csv import boundary_csv
-
-    return boundary_csv(edges, [lengths_to_motor_angles(params, e["lengths"]) for e in edges])
-
 
 @app.command()
 def workspace(
@@ -105,49 +92,20 @@ def workspace(
     out: OutOpt = None, force: ForceOpt = False, as_json: JsonOpt = False,
 ) -> None:
     """Workspace volume (quadrature and mesh), convex hull, bounding box; draw and export it."""
-    params = _robot(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
-    if not 1 <= order <= 200:
-        raise SpecError("--order", f"= {order} must be in [1, 200]", "--order 16")
-    if not 2 <= mesh_resolution <= 400:
-        raise SpecError("--mesh-resolution", f"= {mesh_resolution} must be in [2, 400]", "--mesh-resolution 32")
-    from ..formats import render
-    from ..assembly.workspace import boundary_edges, boundary_mesh, summarize
+    from .. import jobs
+    from ..choices import WorkspaceMesh
 
-    summary = summarize(params, order=order, mesh_resolution=mesh_resolution)
-    report = summary.as_dict()
-    edges = boundary_edges(params)
-    solid = boundary_mesh(params, mesh_resolution)
-
-    def picture() -> bytes:
-        from ..formats.juggler_plots import workspace_png
-
-        return workspace_png(params, edges, boundary_mesh(params, 12))
-
-    if plot:
-        _write_file(plot, picture(), force, (".png",), "--plot")
-    if mesh:
-        fmt = mesh.suffix.lower().lstrip(".")
-        if fmt not in ("stl", "glb"):
-            raise UserError(f"--mesh {mesh}: the file name must end in .stl or .glb")
-        _write_file(mesh, render(solid, fmt), force, (".stl", ".glb"), "--mesh")
-    if csv:
-        _write_file(csv, _boundary_csv(params, edges), force, (".csv",), "--csv")
-    if out:
-        from ..formats.writer import OutputSet, dumps_json
-
-        files = OutputSet("workspace", extra={"params": params.as_dict()})
-        files.add("workspace.png", picture(), format="png", part="workspace", profile="-")
-        files.add("workspace.stl", render(solid, "stl"), format="stl", part="workspace",
-                  profile="-", units="mm")
-        files.add("workspace.glb", render(solid, "glb"), format="glb", part="workspace",
-                  profile="-", units="m, +Y up")
-        files.add("boundary_test.csv", _boundary_csv(params, edges), format="csv", part="boundary edges",
-                  profile="-")
-        files.add("workspace.json", dumps_json(_clean(report)), format="json", part="summary", profile="-")
-        _commit(files, out, force)
+    params = _params(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
+    singles = {"plot": plot, "mesh": mesh, "csv": csv}
+    _check(singles, out, force)
+    result = jobs.workspace(params, order=order, mesh_resolution=mesh_resolution, plot=plot is not None,
+                            mesh=WorkspaceMesh(mesh.suffix.lower().lstrip(".")) if mesh else None,
+                            csv=csv is not None, bundle=out is not None)
+    _write(result, singles, out, force)
     if as_json:
-        _echo_json(report)
+        echo_json(result.report)
         return
+    summary = result.values
     b = summary.bounds
     rows = [
         (f"volume (Gauss-Legendre, order {order})", f"{summary.volume:.4g} mm^3 ({summary.volume:.6f})"),
@@ -169,24 +127,12 @@ def workspace(
 
 # --------------------------------------------------------------------------- trajectory
 
-def _parse_center(text: str | None):
-    if text is None:
-        return None
-    try:
-        values = [float(v) for v in text.replace(" ", "").split(",")]
-    except ValueError:
-        values = []
-    if len(values) != 3:
-        raise SpecError("--center", f"= {text!r} must be three numbers x,y,z in mm", "--center 0,0,77")
-    return values
-
-
 @app.command()
 def trajectory(
     kind: Annotated[str, typer.Argument(help="circle or waypoints.")],
     radius: Annotated[Optional[float], typer.Option("--radius", help="Circle radius, mm [7 horizontal, "
                                                                      "6 vertical: the paper's tests].")] = None,
-    plane: Annotated[str, typer.Option("--plane", help="horizontal, vertical (x-z) or vertical-yz.")] = "horizontal",
+    plane: Annotated[Plane, typer.Option("--plane", help="Circle plane (vertical: x-z).")] = Plane.HORIZONTAL,
     center: Annotated[Optional[str], typer.Option("--center", help="Circle centre x,y,z in mm "
                                                                    "[0,0,(l_min+l_max)/2].")] = None,
     period: Annotated[float, typer.Option("--period", help="Time per revolution, s.")] = 2.0,
@@ -204,61 +150,26 @@ def trajectory(
     as_json: JsonOpt = False,
 ) -> None:
     """Plan a circle or a waypoint path, check it is reachable, write motor-angle commands."""
+    from .. import jobs
+    from ..jobs.juggler import parse_center
+
     if kind not in ("circle", "waypoints"):
         raise SpecError("KIND", f"= {kind!r} is not a trajectory kind", "circle or waypoints")
-    params = _robot(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
-    from ..assembly import trajectory as tr
-    from ..formats.csv import trajectory_csv
-
-    if kind == "circle":
-        if waypoints is not None:
-            raise SpecError("--waypoints", "only applies to `rebo trajectory waypoints`", "drop --waypoints")
-        if plane not in tr.PLANES:
-            raise SpecError("--plane", f"= {plane!r} is not a circle plane", "--plane horizontal, vertical or "
-                            "vertical-yz")
-        if radius is None:
-            radius = 7.0 if plane == "horizontal" else 6.0
-        path = tr.circle(params, radius, plane, _parse_center(center), period, rate, cycles)
-    else:
-        if waypoints is None:
-            raise SpecError("--waypoints", "is required for `rebo trajectory waypoints`", "--waypoints path.csv")
-        pts, times = tr.read_points_csv(_read_text(waypoints, "--waypoints"), "--waypoints")
-        path = tr.waypoints(params, pts, times, speed, rate)
-    report = tr.require_feasible(path)
-    tracking = None
-    mt = mp = None
-    if measured is not None:
-        mp, mt = tr.read_points_csv(_read_text(measured, "--measured"), "--measured")
-        if mt is None:
-            raise SpecError("--measured", "CSV needs a t_s column", "a header t_s,x_mm,y_mm,z_mm")
-        tracking = tr.tracking_error(path, mt, mp)
-    if csv:
-        _write_file(csv, trajectory_csv(path), force, (".csv",), "--csv")
-    if plot:
-        from ..formats.juggler_plots import tracking_png
-
-        _write_file(plot, tracking_png(path, mt, mp), force, (".png",), "--plot")
-    payload = {"kind": kind, "params": params.as_dict(), "feasibility": report.as_dict(),
-               "tracking": tracking.as_dict() if tracking else None}
-    if kind == "circle":
-        payload["circle"] = {"radius_mm": path.radius, "plane": path.plane, "center_mm": list(path.center),
-                             "period_s": period, "cycles": cycles}
-    if out:
-        from ..formats.juggler_plots import tracking_png
-        from ..formats.writer import OutputSet, dumps_json
-
-        files = OutputSet("trajectory", extra={"kind": kind})
-        files.add("commands.csv", trajectory_csv(path), format="csv", part="motor commands", profile="-")
-        files.add("trajectory.png", tracking_png(path, mt, mp), format="png", part="trajectory", profile="-")
-        files.add("report.json", dumps_json(_clean({"units": UNITS, **payload})), format="json", part="report",
-                  profile="-")
-        _commit(files, out, force)
+    params = _params(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
+    singles = {"csv": csv, "plot": plot}
+    _check(singles, out, force)
+    result = jobs.trajectory(params, kind, radius=radius, plane=plane, center=parse_center(center), period=period,
+                             cycles=cycles, rate=rate, waypoints_csv=_read_text(waypoints, "--waypoints"),
+                             speed=speed, measured_csv=_read_text(measured, "--measured"), plot=plot is not None,
+                             csv=csv is not None, bundle=out is not None)
+    _write(result, singles, out, force)
     if as_json:
-        _echo_json(payload)
+        echo_json(result.report)
         return
-    f = report
+    v = result.values
+    path, f, tracking = v.path, v.feasibility, v.tracking
     what = (f"{kind}: radius {path.radius:g} mm, {path.plane}, centre [{', '.join(f'{c:g}' for c in path.center)}] mm"
-            if kind == "circle" else f"waypoints: {len(pts)} points from {waypoints}")
+            if kind == "circle" else f"waypoints: {v.waypoint_count} points from {waypoints}")
     lines = [what,
              f"  feasible                 yes ({f.n_samples} samples over {path.t[-1]:.3f} s at {rate:g} Hz)",
              f"  closest approach         {f.min_margin:.3f} mm to an actuator limit",
@@ -282,8 +193,7 @@ def trajectory(
 
 @app.command()
 def juggle(
-    ball: Annotated[str, typer.Option("--ball", help="shot-1kg, shot-1.4kg, medicine-225g or medicine-450g.")]
-    = "shot-1kg",
+    ball: Annotated[Ball, typer.Option("--ball", help="The ball.")] = Ball.SHOT_1KG,
     precompression: Annotated[float, typer.Option("--precompression", help="Spring pre-compression p_com, mm.")]
     = 12.5,
     damping: Annotated[float, typer.Option("--damping", help="Spring damping B_s, N*s/m.")] = 5.0,
@@ -291,8 +201,9 @@ def juggle(
                                                                               "speed retention (0, 1].")] = None,
     mass: Annotated[Optional[float], typer.Option("--mass", help="Override the ball's mass, kg.")] = None,
     paddle_mass: Annotated[float, typer.Option("--paddle-mass", help="Paddle mass moving with the ball, kg.")] = 0.0,
-    separation: Annotated[str, typer.Option("--separation", help="rest-length (paper) or zero-force.")]
-    = "rest-length",
+    separation: Annotated[Separation, typer.Option("--separation", help="When the ball leaves the paddle: at the "
+                                                                        "rest length (paper) or at zero force.")]
+    = Separation.REST_LENGTH,
     start_apex: Annotated[float, typer.Option("--start-apex", help="Apex of the first drop, mm above the paddle "
                                                                    "rest.")] = 100.0,
     bounces: Annotated[int, typer.Option("--bounces", help="Bounces to simulate.")] = 20,
@@ -307,93 +218,22 @@ def juggle(
     as_json: JsonOpt = False,
 ) -> None:
     """Simulate the juggler bounce by bounce; steady apex, its stability and basin; plots."""
-    params = _robot(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
-    from ..assembly.juggling import Ball, JugglingModel, Separation, get_ball, simulate
-    from ..assembly import juggling_map as jm
-    from ..formats.csv import bounces_csv
+    from .. import jobs
 
-    chosen = get_ball(ball)
-    if restitution is not None or mass is not None:
-        chosen = Ball(chosen.name, chosen.mass if mass is None else mass,
-                      chosen.restitution if restitution is None else restitution, chosen.description)
-    if separation not in [s.value for s in Separation]:
-        raise SpecError("--separation", f"= {separation!r} is not a separation rule", "rest-length or zero-force")
-    if not 1 <= bounces <= 100000:
-        raise SpecError("--bounces", f"= {bounces} must be in [1, 100000]", "--bounces 20")
-    model = JugglingModel(ball=chosen, precompression=precompression, damping=damping, robot=params,
-                          paddle_mass=paddle_mass, separation=separation)
-    if start_apex <= -precompression:
-        raise SpecError("--start-apex", f"= {start_apex:g} mm must be above the pre-compressed paddle "
-                        f"(> -{precompression:g} mm)", "--start-apex 100")
-
-    calibration = None
-    if calibrate is not None:
-        pairs = jm.read_calibration_csv(_read_text(calibrate, "--calibrate"))
-        calibration = jm.calibrate(pairs, chosen, model, fit_restitution=fit_restitution)
-        chosen = Ball(chosen.name, chosen.mass, calibration.restitution, chosen.description)
-        model = model.replace(ball=chosen, damping=calibration.damping)
-
-    run = simulate(model, start_apex, bounces)
-    fp = jm.fixed_point(model, guess=max(run.apexes[-1], 1.0) if math.isfinite(run.apexes[-1]) else 100.0)
-    basin = jm.basin(model, fp=fp)
-    payload = {"model": model.as_dict(), "params": params.as_dict(), "start_apex_mm": start_apex,
-               "bounces": [{"bounce": i + 1, **b.as_dict()} for i, b in enumerate(run.bounces)],
-               "fixed_point": fp.as_dict(), "basin": basin.as_dict(),
-               "calibration": calibration.as_dict() if calibration else None}
-
-    def artefacts():
-        import numpy as np
-
-        from ..formats import juggler_plots as plots
-
-        heights = np.linspace(0.0, max(3 * fp.apex, 2 * start_apex, 50.0), 61)
-        nxt = jm.return_map_curve(model, heights)
-        starts = sorted({start_apex, 0.0, 0.5 * fp.apex, 2.5 * fp.apex + 20})
-        runs = [run] + [simulate(model, s, max(bounces, 12)) for s in starts if s != start_apex]
-        title = f"{chosen.name}, p_com = {precompression:g} mm, B_s = {model.damping:.3g} N·s/m"
-        from ..formats.csv import return_map_csv
-
-        rmap_csv = return_map_csv(heights, nxt)
-        return heights, nxt, runs, title, rmap_csv, plots
-
-    if csv:
-        _write_file(csv, bounces_csv(run), force, (".csv",), "--csv")
-    if plot:
-        heights, nxt, runs, title, _, plots = artefacts()
-        _write_file(plot, plots.juggle_png(runs, heights, nxt, fp, title), force, (".png",), "--plot")
-    if out:
-        import numpy as np
-
-        from ..assembly.juggling import BALLS
-        from ..formats.writer import OutputSet, dumps_json
-
-        heights, nxt, runs, title, rmap_csv, plots = artefacts()
-        pre = np.linspace(1.0, params.stroke, 12)
-        states = jm.steady_states(list(BALLS.values()), pre, model)
-        curves = {n: np.array([fp.apex if fp else np.nan for fp in row]) for n, row in states.items()}
-        beyond = {n: np.array([bool(fp and fp.bounce.beyond_hookean) for fp in row]) for n, row in states.items()}
-        from ..formats.csv import apex_csv
-
-        curve_csv = apex_csv(pre, curves, beyond)
-        files = OutputSet("juggle", extra={"model": _clean(model.as_dict())})
-        files.add("bounces.csv", bounces_csv(run), format="csv", part="bounces", profile="-")
-        files.add("return_map.csv", rmap_csv, format="csv", part="return map", profile="-")
-        files.add("apex_vs_precompression.csv", curve_csv, format="csv", part="apex vs precompression", profile="-")
-        files.add("juggle.png", plots.juggle_png(runs, heights, nxt, fp, title), format="png", part="summary",
-                  profile="-")
-        files.add("transient.png", plots.transient_png(runs, fp.apex, title), format="png", part="transient",
-                  profile="-")
-        files.add("return_map.png", plots.return_map_png(heights, nxt, fp, run.apexes, title), format="png",
-                  part="return map", profile="-")
-        files.add("apex_vs_precompression.png", plots.apex_vs_precompression_png(pre, curves, beyond), format="png",
-                  part="apex vs precompression", profile="-")
-        files.add("summary.json", dumps_json(_clean({"units": UNITS, **payload})), format="json", part="summary",
-                  profile="-")
-        _commit(files, out, force)
+    params = _params(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
+    singles = {"csv": csv, "plot": plot}
+    _check(singles, out, force)
+    result = jobs.juggle(params, ball=ball, precompression=precompression, damping=damping, restitution=restitution,
+                         mass=mass, paddle_mass=paddle_mass, separation=separation, start_apex=start_apex,
+                         bounces=bounces, calibrate_csv=_read_text(calibrate, "--calibrate"),
+                         fit_restitution=fit_restitution, plot=plot is not None, csv=csv is not None,
+                         bundle=out is not None)
+    _write(result, singles, out, force)
     if as_json:
-        _echo_json(payload)
+        echo_json(result.report)
         return
-    _print_juggle(model, run, fp, basin, calibration)
+    v = result.values
+    _print_juggle(v.model, v.run, v.fixed_point, v.basin, v.calibration)
 
 
 def _print_juggle(model, run, fp, basin, calibration) -> None:
@@ -422,8 +262,3 @@ def _print_juggle(model, run, fp, basin, calibration) -> None:
         lines.append(f"  calibrated                B_s = {calibration.damping:.4g} N*s/m, restitution "
                      f"{calibration.restitution:.4g}, RMS residual {calibration.rms_residual:.3f} mm")
     typer.echo("\n".join(lines))
-
-
-def _commit(files, out: Path, force: bool) -> None:
-    manifest = files.commit(out, force)
-    typer.echo(f"rebo: wrote {len(files.files)} files and {manifest.name} to {out}", err=True)

@@ -2,20 +2,16 @@
 
 from __future__ import annotations
 
-import json
-from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
-from ..errors import SpecError
+from ..choices import Part, Profile
 from . import app
-from .spec_options import (BaseSideOpt, ConeAngleOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, comma_list, overrides,
-                           resolve, warn_specs)
-
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
+from .spec_options import (BaseSideOpt, ConeAngleOpt, ForceOpt, GlueTabOpt, JsonOpt, LayerHeightOpt, LayersOpt,
+                           PresetOpt, SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, design, echo_json,
+                           print_files, say, warn, write_bundle)
 
 
 @app.command()
@@ -27,26 +23,27 @@ def info(
     as_json: JsonOpt = False,
 ) -> None:
     """Print every derived quantity of a design (mm, degrees)."""
-    from ..pattern.double import design_parts
+    from .. import jobs
     from ..formats.text import format_report
-    from ..pattern.report import design_report
 
-    design = resolve(preset, spec, overrides(
-        n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-        base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
-    warn_specs(design_parts(design))
-    report = design_report(design)
-    typer.echo(json.dumps(report, indent=1) if as_json else format_report(report))
+    result = jobs.info(design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height,
+                              cone_angle=cone_angle, base_side=base_side, tuck=tuck, theta_rule=theta_rule,
+                              thickness=thickness, glue_tab=glue_tab))
+    warn(result)
+    if as_json:
+        echo_json(result.report)
+    else:
+        typer.echo(format_report(dict(result.report)))
 
 
 @app.command()
 def presets(as_json: JsonOpt = False) -> None:
     """List the built-in designs and whether each can be built."""
-    from ..pattern.presets import preset_table
+    from .. import jobs
 
-    rows = preset_table()
+    rows = jobs.presets().values
     if as_json:
-        typer.echo(json.dumps(rows, indent=1))
+        echo_json(rows)
         return
     width = max(len(r["name"]) for r in rows)
     for r in rows:
@@ -55,33 +52,17 @@ def presets(as_json: JsonOpt = False) -> None:
             typer.echo(f"{'':<{width}}  {r['status']}")
 
 
-class Profile(str, Enum):
-    laser = "laser"
-    simulator = "simulator"
-    print = "print"
-
-
-def _perforation(text: str | None) -> tuple[float, float] | None:
-    if text is None:
-        return None
-    try:
-        cut, bridge = (float(v) for v in text.split("/"))
-    except ValueError:
-        raise SpecError("--perforate", f"= {text!r} is not CUT/BRIDGE in mm", "--perforate 2/1") from None
-    return cut, bridge
-
-
 @app.command()
 def pattern(
     preset: PresetOpt = None, spec: SpecFileOpt = None,
     sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
     cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
     theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
-    part: Annotated[str, typer.Option("--part", help="single, outer, inner or both.")] = "both",
+    part: Annotated[Part, typer.Option("--part", help="Which layers.")] = Part.BOTH,
     fmt: Annotated[str, typer.Option("--format", help="Comma list of svg,dxf,fold,png.")] = "svg,dxf,fold",
-    profile: Annotated[Profile, typer.Option("--profile", help="Colour/line profile of SVG and DXF.")] = Profile.laser,
+    profile: Annotated[Profile, typer.Option("--profile", help="Colour/line profile of SVG and DXF.")] = Profile.LASER,
     out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("build"),
-    force: Annotated[bool, typer.Option("--force", help="Overwrite existing files.")] = False,
+    force: ForceOpt = False,
     preview: Annotated[bool, typer.Option("--preview", help="Also write a PNG preview per part.")] = False,
     perforate: Annotated[Optional[str], typer.Option("--perforate", help="Perforated scores CUT/BRIDGE mm, e.g. 2/1.")] = None,
     kerf: Annotated[Optional[float], typer.Option("--kerf", help="Laser kerf, mm (cuts offset by kerf/2) (default 0).")] = None,
@@ -90,21 +71,17 @@ def pattern(
     glue_marks: Annotated[bool, typer.Option("--glue-marks/--no-glue-marks", help="Mark the glue area.")] = True,
 ) -> None:
     """Write crease patterns (SVG, DXF, FOLD; PNG with --preview) and a manifest."""
-    from ..formats.bundle import PATTERN_FORMATS, drawing_options, pattern_outputs
-    from ..pattern.double import design_parts
+    from .. import jobs
+    from ..choices import PatternFormat
+    from ..jobs.flat import drawing_options
+    from ..jobs.inputs import choice_list, cut_bridge
 
-    design = resolve(preset, spec, overrides(
-        n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-        base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
-    formats = comma_list(fmt, PATTERN_FORMATS, "--format") + (["png"] if preview else [])
-    specs = design_parts(design, part)
-    warn_specs(specs)
-    options = drawing_options(kerf=kerf, margin=margin, perforation=_perforation(perforate),
-                              label=label, glue_marks=glue_marks)
-    typer.echo(f"rebo: rendering {len(specs)} part(s) as {','.join(dict.fromkeys(formats))}", err=True)
-    outputs = pattern_outputs(design, part=part, formats=dict.fromkeys(formats), profile=profile.value,
-                              stem=preset or "rebo", options=options)
-    manifest = outputs.commit(out, force=force)
-    for rel, data, meta in outputs.files:
-        typer.echo(f"{out / rel}  ({meta['format']}, {meta['part']}, {len(data)} bytes)")
-    typer.echo(f"{manifest}  (manifest)")
+    chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
+                    base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
+    formats = choice_list(fmt, PatternFormat, "--format") + ([PatternFormat.PNG] if preview else [])
+    options = drawing_options(kerf=kerf, margin=margin, perforation=cut_bridge(perforate), label=label,
+                              glue_marks=glue_marks)
+    result = jobs.pattern(chosen, part=part, formats=formats, profile=profile, options=options,
+                          stem=preset or "rebo", progress=say)
+    warn(result)
+    print_files(result, out, write_bundle(result, out, force), "format", "part")

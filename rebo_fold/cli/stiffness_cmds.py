@@ -2,24 +2,19 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
+from ..choices import DesignKind
 from . import app
-from .spec_options import (BaseSideOpt, ConeAngleOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, check_output_file,
-                           overrides, resolve, warn_specs)
-from ..errors import SpecError
+from .spec_options import (BaseSideOpt, ConeAngleOpt, ForceOpt, GlueTabOpt, JsonOpt, LayerHeightOpt, LayersOpt,
+                           PresetOpt, SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, design,
+                           echo_json, warn)
 
-UNITS = {"stiffness": "N/m", "length": "mm", "force": "N", "energy": "J", "angle": "deg", "stress": "kPa"}
-
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
 PlotOpt = Annotated[Optional[Path], typer.Option("--plot", help="Write the force-stroke plot to FILE.png.",
                                                  dir_okay=False)]
-ForceOpt = Annotated[bool, typer.Option("--force", help="Overwrite existing files.")]
 CalibrationOpt = Annotated[Optional[Path], typer.Option(
     "--calibration", help="Measured K per cone angle for your sheet (.csv or .toml), fitted like the paper.",
     dir_okay=False)]
@@ -35,22 +30,17 @@ def _model(calibration: Path | None):
 
 
 def _check_plot(plot: Path | None, force: bool) -> None:
+    from ..outputs import check_file
+
     if plot is not None:
-        check_output_file(plot, force, (".png",), "--plot")
+        check_file(plot, force, (".png",), "--plot")
 
 
-def _write_plot(plot: Path, curves, title: str) -> None:
-    from ..formats.writer import atomic_write
-    from ..formats.stiffness_plot import plot_png
+def _write_plot(plot: Path, result, force: bool) -> None:
+    from ..outputs import write_file
 
-    atomic_write(plot, plot_png(curves, title=title))
+    write_file(plot, result.file("plot").data, force, (".png",), "--plot")
     typer.echo(f"{plot}  (force-stroke plot)", err=True)
-
-
-def _count(value: int, flag: str) -> int:
-    if value < 1:
-        raise SpecError(flag, f"= {value} must be >= 1", f"{flag} 3")
-    return value
 
 
 def _model_text(model) -> str:
@@ -72,50 +62,33 @@ def stiffness(
     as_json: JsonOpt = False, plot: PlotOpt = None, force: ForceOpt = False,
 ) -> None:
     """Predict the stiffness (N/m), usable stroke and stored energy of a design, with a force-stroke plot."""
-    from ..pattern.double import design_parts as parts
-    from ..stiffness.combine import robot_stiffness, series
+    from .. import jobs
     from ..formats.text import ascii_plot
-    from ..stiffness.curve import HOOKEAN_FRACTION, force_stroke, plies_per_half_layer
-    from ..stiffness.model import predict
-    from ..stiffness.stress import stress_strain
+    from ..pattern.double import design_parts
+    from ..stiffness.curve import plies_per_half_layer
 
     _check_plot(plot, force)
-    springs, stacked = _count(springs, "--springs"), _count(stacked, "--stacked")
-    design = resolve(preset, spec, overrides(
-        n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-        base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
-    model = _model(calibration)
-    pred = predict(design, model)
-    curve = force_stroke(design, model, stiffness=pred.stiffness,
-                         hookean_fraction=hookean_fraction if hookean_fraction is not None else HOOKEAN_FRACTION)
-    stress = stress_strain(design, pred.stiffness)
-    k_stack = series(*([pred.stiffness] * stacked))
-    k_es = robot_stiffness(k_stack, springs)
-    for f in pred.flags:
-        typer.echo(f"rebo: warning: flagged: {f}", err=True)
-    warn_specs(parts(design))
-    report = {
-        "units": UNITS, "design": design.to_dict(), "model": model.describe(), "prediction": pred.to_dict(),
-        "curve": curve.to_dict(), "stress_strain": {**stress.to_dict(),
-                                                    "strain_at_usable_stroke": float(stress.strain(curve.usable_stroke)),
-                                                    "stress_at_usable_stroke_kPa":
-                                                        float(stress.stress_kPa(curve.force(curve.usable_stroke)))},
-        "combination": {"stacked_in_series": stacked, "springs_in_parallel": springs,
-                        "stack_stiffness_N_per_m": k_stack, "effective_stiffness_N_per_m": k_es},
-    }
+    chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
+                    base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
+    result = jobs.stiffness(chosen, model=_model(calibration), springs=springs, stacked=stacked,
+                            hookean_fraction=hookean_fraction, plot=plot is not None)
+    warn(result)
+    report = dict(result.report)
     if plot is not None:
-        label = "double" if hasattr(design, "outer") else "single"
-        _write_plot(plot, [(label, curve)], f"{model.name}: {pred.stiffness:.0f} N/m")
+        _write_plot(plot, result, force)
         report["plot"] = str(plot)
     if as_json:
-        typer.echo(json.dumps(report, indent=1))
+        echo_json(report)
         return
-    first = next(iter(parts(design).values()))
+    v = result.values
+    pred, curve, model = v.prediction, v.curve, v.model
+    first = next(iter(design_parts(chosen).values()))
     status = "in domain" if pred.in_domain else f"FLAGGED ({len(pred.flags)} flag(s), see below)"
     rows = [("model", _model_text(model)), ("stiffness", f"{pred.stiffness:.1f} N/m  [{status}]")]
     if len(pred.layers) > 1:
         rows += [(f"  {name}", f"{k:.1f} N/m") for name, k in pred.layers]
-        rows.append(("  nesting clearance", f"{design.clearance:.3f} mm (need {design.required_clearance:.3f})"))
+        rows.append(("  nesting clearance", f"{chosen.clearance:.3f} mm (need {chosen.required_clearance:.3f})"))
+    strain = report["stress_strain"]
     rows += [
         ("buckling margin", f"{pred.buckling_margin:.1f} deg below 45 deg"),
         ("rest length", f"{curve.rest_length:.1f} mm"),
@@ -125,15 +98,15 @@ def stiffness(
                           f"{curve.solid_stroke:.1f} mm to solid)"),
         ("force at usable stroke", f"{float(curve.force(curve.usable_stroke)):.1f} N"),
         ("stored energy", f"{curve.stored_energy:.3f} J (1/2 K x^2 at the usable stroke)"),
-        ("effective area", f"{stress.area_mm2:.1f} mm^2 (paper: 3 sqrt(3) (a_o - b_o)^2)"),
-        ("effective modulus", f"{stress.modulus_kPa:.1f} kPa (K L0 / A)"),
-        ("at the usable stroke", f"strain {report['stress_strain']['strain_at_usable_stroke']:.3f}, stress "
-                                 f"{report['stress_strain']['stress_at_usable_stroke_kPa']:.1f} kPa"),
+        ("effective area", f"{v.stress.area_mm2:.1f} mm^2 (paper: 3 sqrt(3) (a_o - b_o)^2)"),
+        ("effective modulus", f"{v.stress.modulus_kPa:.1f} kPa (K L0 / A)"),
+        ("at the usable stroke", f"strain {strain['strain_at_usable_stroke']:.3f}, stress "
+                                 f"{strain['stress_at_usable_stroke_kPa']:.1f} kPa"),
     ]
-    if stacked > 1:
-        rows.append((f"{stacked} stacked in series", f"{k_stack:.1f} N/m"))
-    if springs > 1:
-        rows.append((f"K_es, {springs} in parallel", f"{k_es:.1f} N/m"))
+    if v.stacked > 1:
+        rows.append((f"{v.stacked} stacked in series", f"{v.stack_stiffness:.1f} N/m"))
+    if v.springs > 1:
+        rows.append((f"K_es, {v.springs} in parallel", f"{v.effective_stiffness:.1f} N/m"))
     width = max(len(r[0]) for r in rows)
     for key, value in rows:
         typer.echo(f"{key:<{width}}  {value}")
@@ -153,7 +126,8 @@ def design_cmd(
     stroke: Annotated[Optional[float], typer.Option("--stroke", help="Usable stroke needed, mm.")] = None,
     layers: LayersOpt = None, layer_height: LayerHeightOpt = None, thickness: ThicknessOpt = None,
     theta_rule: ThetaRuleOpt = None,
-    kind: Annotated[str, typer.Option("--kind", help="single, double or both.")] = "both",
+    kind: Annotated[DesignKind, typer.Option("--kind", help="Single layers, concentric pairs or both.")]
+        = DesignKind.BOTH,
     tolerance: Annotated[float, typer.Option("--tolerance", help="Accepted error, percent.")] = 2.0,
     grid_step: Annotated[float, typer.Option("--grid-step", help="Cone-angle grid, deg.")] = 1.0,
     top: Annotated[int, typer.Option("--top", help="Number of designs listed.")] = 8,
@@ -165,59 +139,32 @@ def design_cmd(
     force: ForceOpt = False,
 ) -> None:
     """Find the single or concentric-pair springs that reach a target stiffness, ranked."""
-    from ..stiffness.curve import force_stroke
-    from ..stiffness.design import DesignLimits, design, pick as pick_design
+    from .. import jobs
+    from ..outputs import check_result, write_result
 
     _check_plot(plot, force)
-    kinds = {"both": ("single", "double"), "single": ("single",), "double": ("double",)}
-    if kind not in kinds:
-        raise SpecError("--kind", f"= {kind!r} is not one of single, double, both", "--kind both")
-    model = _model(calibration)
-    limits = DesignLimits(max_cone_angle=max_cone_angle if max_cone_angle is not None else
-                          model.domain.beta_range[1],
-                          max_diameter=max_diameter, min_stroke=stroke, thickness=thickness, n_layers=layers,
-                          layer_height=layer_height, theta_rule=theta_rule or "exact", kinds=kinds[kind])
-    result = design(stiffness, model=model, limits=limits, tolerance=tolerance / 100.0, grid_step=grid_step,
-                    top=top)
-    chosen = pick_design(result, pick)
-    outputs = None
+    result = jobs.design(stiffness, kind=kind, max_cone_angle=max_cone_angle, max_diameter=max_diameter,
+                         stroke=stroke, layers=layers, layer_height=layer_height, thickness=thickness,
+                         theta_rule=theta_rule, tolerance_percent=tolerance, grid_step=grid_step, top=top,
+                         pick=pick, model=_model(calibration), plot=plot is not None, patterns=out is not None)
     if out is not None:
-        outputs = _design_outputs(chosen, result, model)
-        if not force:                      # refuse before anything is written (the plot included)
-            clash = [p for p in outputs.targets(out) if p.exists()]
-            if clash:
-                raise FileExistsError(f"{clash[0]} exists; pass --force to overwrite")
+        check_result(result, out, force)           # refuse before anything is written (the plot included)
     if plot is not None:
-        curves = [(f"#{i} " + _betas(d), force_stroke(d.spec, model, stiffness=d.stiffness))
-                  for i, d in enumerate(result.designs[:3], 1)]
-        chosen_curve = (f"#{pick} " + _betas(chosen), force_stroke(chosen.spec, model, stiffness=chosen.stiffness))
-        if pick > 3:
-            curves = [chosen_curve] + curves
-        _write_plot(plot, curves, f"designs for {stiffness:g} N/m ({model.name})")
-    if outputs is not None:
-        manifest = outputs.commit(out, force=force)
-        typer.echo(f"{manifest}  (manifest, {len(outputs.files)} pattern file(s))", err=True)
+        _write_plot(plot, result, force)
+    if out is not None:
+        manifest = write_result(result, out, force)
+        typer.echo(f"{manifest}  (manifest, {len(result.bundle)} pattern file(s))", err=True)
     if as_json:
-        payload = result.to_dict()
-        payload["chosen_rank"] = pick
+        payload = dict(result.report)
         if out is not None:
             payload["out"] = str(out)
-        typer.echo(json.dumps(payload, indent=1))
+        echo_json(payload)
         return
-    typer.echo(_table(result, pick))
+    typer.echo(_table(result.values, pick))
 
 
 def _betas(d) -> str:
     return "/".join(f"{b:g}" for b in d.cone_angles) + " deg"
-
-
-def _design_outputs(chosen, result, model):
-    from ..formats.bundle import pattern_outputs
-
-    outputs = pattern_outputs(chosen.spec, command="design")
-    outputs.extra["design"] = {"units": UNITS, "target_N_per_m": result.target, "tolerance": result.tolerance,
-                               "model": model.describe(), **chosen.to_dict()}
-    return outputs
 
 
 def _table(result, pick: int) -> str:

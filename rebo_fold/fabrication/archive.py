@@ -5,15 +5,16 @@ from __future__ import annotations
 import io
 import zipfile
 
-from ..formats.writer import OutputSet, dumps_json
+from ..formats.strict_json import dumps
+from ..outputs import OutputSet
 
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)       # the earliest date a zip can hold: no build time leaks in
 
 
 def zip_outputs(out: OutputSet, stem: str) -> bytes:
     """Every file of ``out`` under ``stem/`` plus a manifest of the archive's own contents."""
-    files = sorted(out.files, key=lambda f: f[0])
-    entries = [(rel, data) for rel, data, _ in files] + [("manifest.json", dumps_json(out.manifest(files)))]
+    files = sorted(out.files, key=lambda f: f.path)
+    entries = [(f.path, f.data) for f in files] + [("manifest.json", dumps(out.manifest(files)))]
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w") as zf:
         for rel, data in entries:

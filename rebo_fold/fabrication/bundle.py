@@ -1,7 +1,7 @@
 """One fabrication bundle from one project: sheets, PDFs, job sheet, manifest, archive.
 
 ``build_bundle`` does everything in memory and returns a ``Build`` whose
-``outputs`` (an ``formats.writer.OutputSet``) the caller commits: files are
+``outputs`` (an ``outputs.OutputSet``) the caller writes: files are
 written atomically, inside the output folder only, existing ones kept
 unless forced.  Nothing in a bundle carries a date or a random id, so the
 same project always gives the same bytes.
@@ -14,7 +14,7 @@ from typing import Callable
 
 from ..formats.drawing import Drawing
 from ..formats.layers import profile as get_profile
-from ..formats.writer import OutputSet
+from ..outputs import OutputSet
 from ..pattern.layout import PRINTED_SIDE_NOTE
 from .nesting import Item, Layout, nest
 from .parts import Part, PartGroup, resolve_groups

@@ -11,7 +11,6 @@ import importlib
 from pathlib import Path
 from typing import Any, Callable
 
-from .writer import atomic_write
 
 # suffix -> (module, function).  Add a format by adding a line here.
 REGISTRY: dict[str, tuple[str, str]] = {
@@ -47,6 +46,8 @@ def render(obj: Any, fmt: str, **options: Any) -> bytes:
 
 def export(obj: Any, path: str | Path, **options: Any) -> Path:
     """Write ``obj`` to ``path`` in the format its suffix names (atomically)."""
+    from ..outputs.write import atomic_write
+
     path = Path(path)
     atomic_write(path, render(obj, path.suffix, **options))
     return path

@@ -136,67 +136,11 @@ def render_glb(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> b
                       for name, mesh in _named_meshes(obj, solid, caps)])
 
 
-# For the manifest: what each format's numbers mean.
-FORMAT_UNITS = {"stl": "mm", "3mf": "mm", "obj": "mm", "ply": "mm", "glb": "m (+Y up)", "fold": "mm",
-                "png3d": None}
-
-
 MESH_FORMATS = ("stl", "3mf", "obj", "ply", "glb")
-FOLD3D_FORMATS = MESH_FORMATS + ("fold",)
 
 
-def _file_meta(fmt: str) -> dict[str, Any]:
+def file_meta(fmt: str) -> dict[str, Any]:
+    """What the manifest says of a 3D file's numbers."""
     if fmt == "glb":
         return {"units": "m", "up": "+Y", "note": "glTF: metres, +Y up (converted from mm, z-up)"}
     return {"units": "mm"}
-
-
-def fold_outputs(design: Any, *, part: str = "both", formats: tuple[str, ...] = FOLD3D_FORMATS,
-                 solid: bool = True, caps: bool = False, preview: bool = True, stem: str = "rebo",
-                 command: str = "fold"):
-    """Every file of ``rebo fold`` in memory: (OutputSet, {item: measurements}).
-
-    Items are the requested layers and, for both layers of a double design, the
-    ``assembly``.  Per item: the rest-state mesh in each mesh format
-    (``STEM-ITEM.EXT``), the thickened solid (``STEM-ITEM-solid.EXT``), the FOLD
-    file with the folded frame (``STEM-ITEM-folded.fold``, layers only: one FOLD
-    file holds one crease pattern) and a preview (``STEM-ITEM-folded.png``).
-    """
-    from ..fold3d import fold, measurements, solidify
-    from ..pattern.double import DoubleSpec, design_parts
-    from ..pattern.layout import PRINTED_SIDE_NOTE
-    from . import render
-    from .writer import OutputSet
-
-    wanted = design_parts(design, part)              # validates --part against the design
-    folded = fold(design)
-    if isinstance(design, DoubleSpec):
-        items = [(name, getattr(folded, name)) for name in wanted]
-        if len(wanted) == 2:
-            items.append(("assembly", folded))
-    else:
-        items = [("single", folded)]
-    out = OutputSet(command)
-    report: dict[str, dict[str, Any]] = {}
-    for name, obj in items:
-        spec = obj.spec.to_dict()
-        meta = {"part": name, "spec": spec}
-        body = solidify(obj.layers, caps=caps) if solid else None
-        for fmt in formats:
-            if fmt == "fold":
-                if name != "assembly":
-                    out.add(f"{stem}-{name}-folded.fold", render(obj, "fold"), format="fold", profile="folded",
-                            **meta, units="mm")
-                continue
-            out.add(f"{stem}-{name}.{fmt}", render(obj, fmt), format=fmt, profile="mesh", **meta, **_file_meta(fmt))
-            if body is not None:
-                out.add(f"{stem}-{name}-solid.{fmt}", render(body, fmt), format=fmt,
-                        profile="solid-caps" if caps else "solid", **meta, **_file_meta(fmt))
-        if preview:
-            out.add(f"{stem}-{name}-folded.png", render(obj, "png3d"), format="png", profile="preview",
-                    **meta, units=None)
-        report[name] = measurements(obj, body)
-    out.extra["printed_side"] = PRINTED_SIDE_NOTE
-    out.extra["frame"] = "z = tube axis from the first layer boundary (z = 0); printed side outside"
-    out.extra["measurements"] = report
-    return out, report

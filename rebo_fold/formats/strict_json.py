@@ -10,12 +10,12 @@ from __future__ import annotations
 import json
 import math
 from enum import Enum
-from typing import Any
+from typing import Any, Mapping
 
 
 def json_ready(obj: Any) -> Any:
     """``obj`` with numpy values as Python ones, tuples as lists, NaN/inf as None, enums as their value."""
-    if isinstance(obj, dict):
+    if isinstance(obj, Mapping):
         return {k: json_ready(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [json_ready(v) for v in obj]

@@ -1,0 +1,108 @@
+"""Turning what a user typed into validated values: the design, comma lists, CUT/BRIDGE pairs.
+
+The CLI and the server both call these, so a bad value gets the same words
+from either.  A design comes from, in order: a TOML spec file or a preset
+(default: the paper's juggler outer layer), then any spec field overrides
+it.  For a double-layer design only the fields both layers share may be
+overridden; per-layer values go in a TOML file with [outer] and [inner] tables.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from pathlib import Path
+from typing import Any, TypeVar, Union
+
+from ..errors import SpecError
+from ..pattern.double import DoubleSpec
+from ..pattern.spec import ReboSpec
+
+Design = Union[ReboSpec, DoubleSpec]
+C = TypeVar("C", bound=StrEnum)
+
+# spec field -> the CLI flag that sets it
+FLAG_NAMES = {
+    "n_sides": "--sides", "n_layers": "--layers", "layer_height": "--layer-height",
+    "cone_angle": "--cone-angle", "base_side": "--base-side", "tuck": "--tuck",
+    "theta_rule": "--theta-rule", "thickness": "--thickness", "glue_tab": "--glue-tab",
+}
+PER_LAYER = ("cone_angle", "base_side", "tuck", "glue_tab")
+
+
+def overrides(**fields: Any) -> dict[str, Any]:
+    """The spec fields actually given (value not None)."""
+    return {k: v for k, v in fields.items() if v is not None}
+
+
+def read_toml(path: Path, parameter: str = "--spec") -> dict[str, Any]:
+    import tomllib
+
+    path = Path(path)
+    if not path.is_file():
+        raise SpecError(parameter, f"file {path} not found", "a path to a .toml file")
+    try:
+        return tomllib.loads(path.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise SpecError(parameter, f"{path} is not valid TOML ({exc})") from None
+
+
+def design_from_dict(data: dict[str, Any]) -> Design:
+    """A ReboSpec or DoubleSpec from parsed TOML: top-level keys, a [spring] table, or [outer] + [inner]."""
+    if "outer" in data or "inner" in data:
+        return DoubleSpec.from_dict(data)
+    return ReboSpec.from_dict(data.get("spring", data))
+
+
+def load_spec_file(path: Path) -> Design:
+    return design_from_dict(read_toml(path))
+
+
+def resolve_design(preset: str | None = None, spec_file: Path | None = None,
+                   changes: dict[str, Any] | None = None) -> Design:
+    """The design a command works on, validated."""
+    from ..pattern.presets import preset as get_preset
+
+    changes = changes or {}
+    if preset and spec_file:
+        raise SpecError("--preset", "cannot be combined with --spec", "one of them")
+    if spec_file:
+        design = load_spec_file(spec_file)
+    elif preset:
+        design = get_preset(preset)
+    else:
+        return ReboSpec(**changes)
+    if isinstance(design, DoubleSpec):
+        per_layer = [FLAG_NAMES[k] for k in changes if k in PER_LAYER]
+        if per_layer:
+            raise SpecError(per_layer[0], "sets one layer, but the design has two",
+                            "a TOML spec file with [outer] and [inner] tables")
+        return DoubleSpec(outer=design.outer.replace(**changes), inner=design.inner.replace(**changes))
+    return design.replace(**changes)
+
+
+def choice_list(text: str, choice: type[C], flag: str) -> list[C]:
+    """The members named by a comma list such as ``svg,dxf`` (each checked, duplicates dropped)."""
+    known = tuple(m.value for m in choice)
+    names = [f.strip().lower().lstrip(".") for f in text.split(",") if f.strip()]
+    bad = [f for f in names if f not in known]
+    if bad or not names:
+        raise SpecError(flag, f"unknown value {bad[0] if bad else text!r}", "a comma list of " + ",".join(known))
+    return [choice(n) for n in dict.fromkeys(names)]
+
+
+def cut_bridge(text: str | None, flag: str = "--perforate") -> tuple[float, float] | None:
+    """``"2/1"`` -> (2.0, 1.0): perforation cut and bridge lengths in mm."""
+    if text is None:
+        return None
+    try:
+        cut, bridge = (float(v) for v in text.split("/"))
+    except ValueError:
+        raise SpecError(flag, f"= {text!r} is not CUT/BRIDGE in mm", f"{flag} 2/1") from None
+    return cut, bridge
+
+
+def spec_warnings(design: Design, part: str = "both") -> tuple[str, ...]:
+    """Each layer's spec warnings (e.g. buckling above 45 deg), prefixed with the layer's name."""
+    from ..pattern.double import design_parts
+
+    return tuple(f"{name}: {w}" for name, spec in design_parts(design, part).items() for w in spec.warnings())
