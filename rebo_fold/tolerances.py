@@ -11,6 +11,8 @@ class Tolerances:
     precision: int = 6             # decimals written to files (1e-6 mm)
     isometry: float = 1e-9         # relative edge-length error of an exact fold
     planarity: float = 1e-9        # out-of-plane distance / face size
+    bound: float = 1e-9            # slack when a value may sit exactly on the bound it was computed to meet
+    tiny: float = 1e-12            # floor that keeps a division (or a ratio) away from zero
 
 
 TOL = Tolerances()

@@ -15,6 +15,7 @@ from typing import Any
 from ..errors import SpecError
 from .plates import PlateLayout, plate_layout, tabbed_patterns
 from .robot import RobotSpec
+from ..tolerances import TOL
 
 TAB_FOLD_OVER = 2.0      # mm of tab beyond the plate, to fold flat and tape under it
 
@@ -54,7 +55,7 @@ def plate_checks(robot: RobotSpec, plate: PlateLayout) -> list[Check]:
                      "spring footprint (fin tips) inside the plate edge", "plate.edge_margin",
                      "plate.edge_margin >= 1"))
     axis_err = max(math.dist(h.centre, tuple(plate.corners[h.leg - 1])) for h in plate.holes_named("tendon-"))
-    out.append(Check(f"{plate.name}.tendon_on_axis", axis_err <= 1e-9, axis_err, 1e-9, "mm",
+    out.append(Check(f"{plate.name}.tendon_on_axis", axis_err <= TOL.merge, axis_err, TOL.merge, "mm",
                      "distance of the tendon hole centre from the spring axis", "d"))
     if plate.name == "bottom":
         head = robot.motor.head_diameter / 2.0

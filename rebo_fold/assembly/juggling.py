@@ -48,6 +48,7 @@ import numpy as np
 from ..choices import Separation
 from ..errors import SpecError
 from .params import JugglerParams
+from ..tolerances import TOL
 
 GRAVITY = 9.81   # m/s²
 
@@ -101,7 +102,7 @@ class JugglingModel:
 
     def __post_init__(self) -> None:
         stroke = self.robot.stroke
-        if not (math.isfinite(self.precompression) and 0 < self.precompression <= stroke + 1e-12):
+        if not (math.isfinite(self.precompression) and 0 < self.precompression <= stroke + TOL.tiny):
             raise SpecError("precompression", f"= {self.precompression!r} mm must be in (0, {stroke:g}] "
                             f"(l_max − l_min)", f"precompression = {min(12.5, stroke):g}")
         if not (math.isfinite(self.damping) and self.damping >= 0):

@@ -147,9 +147,12 @@ class Basin:
                                                bool(iv and iv[1] == self.starts[-1])]}
 
 
+MIN_SLOPE = 1e-6     # a return map flatter than this converges in a bounce or two anyway
+
+
 def bounces_to_converge(slope: float, tol: float = 1e-3, cap: int = 400) -> int:
     """Bounces for an error to shrink by ``tol`` at the given slope (plus margin)."""
-    s = min(max(abs(slope), 1e-6), 0.999)
+    s = min(max(abs(slope), MIN_SLOPE), 0.999)
     return int(min(cap, math.ceil(math.log(tol) / math.log(s)) + 5))
 
 

@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import SpecError
 from .kinematics import LIMIT_TOL, length_margin, lengths_to_motor_angles, position_to_lengths
 from .params import JugglerParams
+from ..tolerances import TOL
 
 PLANES = {"horizontal": (0, 1), "vertical": (0, 2), "vertical-xz": (0, 2), "vertical-yz": (1, 2)}
 
@@ -233,7 +234,7 @@ def tracking_error(commanded: Trajectory, measured_t, measured_points) -> Tracki
         raise SpecError("measured", "needs columns t_s,x_mm,y_mm,z_mm with one time per row", "the CSV header "
                         "t_s,x_mm,y_mm,z_mm")
     lo, hi = commanded.t[0], commanded.t[-1]
-    if t.min() < lo - 1e-9 or t.max() > hi + 1e-9:
+    if t.min() < lo - TOL.bound or t.max() > hi + TOL.bound:
         raise SpecError("measured", f"times span [{t.min():g}, {t.max():g}] s, outside the command's "
                         f"[{lo:g}, {hi:g}] s", "a measurement recorded during the commanded motion "
                         "(or more --cycles)")

@@ -41,6 +41,7 @@ import numpy as np
 
 from ..pattern.layout import edge_faces
 from .mesh import FIN, TAB, FoldedRebo, face_cells
+from ..tolerances import TOL
 
 PLY_OVERLAP = 0.02        # fraction of t by which stacked plies overlap so that they fuse
 MITRE_OVERLAP = 0.005     # fraction of t by which mitred neighbours overlap, for the same reason
@@ -240,7 +241,7 @@ def _conserve_area(x, a, b, o, mid, plane_n, plane_d, u_f, free, tip_a, tip_b, t
     s = np.zeros(len(rows))
     missing = taken
     for _ in range(4):                    # Newton steps on the exact mid-surface polygon
-        s = np.clip(s + missing[rows] / np.maximum(gain, 1e-12), -MAX_CREEP * t, MAX_CREEP * t)
+        s = np.clip(s + missing[rows] / np.maximum(gain, TOL.tiny), -MAX_CREEP * t, MAX_CREEP * t)
         place(s)
         missing = short()
     return plane_n, plane_d, taken, missing

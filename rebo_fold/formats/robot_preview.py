@@ -7,6 +7,7 @@ import io
 import numpy as np
 
 from ..assembly.preview import COLOURS, Part
+from ..tolerances import TOL
 
 
 def glb_bytes(parts: list[Part]) -> bytes:
@@ -32,7 +33,7 @@ def preview_png(parts: list[Part], title: str = "REBO juggler at rest", dpi: int
         m = part.mesh
         tri = m.vertices[m.faces]
         n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), TOL.tiny)
         shade = 0.45 + 0.55 * np.abs(n @ light)
         base = np.asarray(COLOURS[part.kind][:3]) / 255.0
         alpha = COLOURS[part.kind][3] / 255.0

@@ -30,6 +30,7 @@ from ..errors import SpecError
 from .geometry import side_drop
 from .rest_state import corner_frames, rest_state
 from .spec import ReboSpec
+from ..tolerances import TOL
 
 SHARED = ("n_sides", "n_layers", "layer_height")
 
@@ -102,14 +103,14 @@ def nesting_fixes(outer: ReboSpec, inner: ReboSpec) -> list[NestingFix]:
     if up is not None:
         fixes.append(NestingFix("outer", "base_side", a_o, math.ceil(up * 100) / 100))
     smallest = inner.min_small_side + side_drop(inner.n_sides, inner.layer_height, math.radians(inner.cone_angle))
-    down = _search(lambda v: (outer, inner.replace(base_side=v)), smallest * (1 + 1e-9) + 1e-9, a_i)
+    down = _search(lambda v: (outer, inner.replace(base_side=v)), smallest * (1 + TOL.bound) + TOL.bound, a_i)
     if down is not None:
         fixes.append(NestingFix("inner", "base_side", a_i, math.floor(down * 100) / 100))
     if b_i > 0:
         tuck = _search(lambda v: (outer, inner.replace(tuck=v)), 0.0, b_i)
         if tuck is not None:
             fixes.append(NestingFix("inner", "tuck", b_i, math.floor(tuck * 100) / 100))
-    return sorted(fixes, key=lambda f: abs(f.value - f.current) / max(f.current, 1e-9))
+    return sorted(fixes, key=lambda f: abs(f.value - f.current) / max(f.current, TOL.bound))
 
 
 @dataclass(frozen=True)

@@ -52,9 +52,22 @@ PRINTED_SIDE_NOTE = ("printed side (as drawn, +z) is the OUTSIDE of the tube; "
                      "mountain and valley are seen from the printed side")
 
 
+def frozen(a: np.ndarray | None) -> np.ndarray | None:
+    """A read-only copy (or view) of an array: a pattern's values stay put once made."""
+    if a is None:
+        return None
+    out = np.array(a, copy=True)
+    out.flags.writeable = False
+    return out
+
+
 @dataclass(frozen=True, eq=False)
 class CreasePattern:
-    """FOLD-shaped crease pattern in mm; faces counter-clockwise seen from +z."""
+    """FOLD-shaped crease pattern in mm; faces counter-clockwise seen from +z.
+
+    Built complete in its constructor: every array is read-only, and the fold
+    angles are derived from the 3D rest state when they are not given.
+    """
 
     spec: ReboSpec
     vertices_coords: np.ndarray      # (V, 2) mm
@@ -62,17 +75,28 @@ class CreasePattern:
     vertices_slots: np.ndarray       # (V,) slot label
     edges_vertices: np.ndarray       # (E, 2)
     edges_class: np.ndarray          # (E,) index into CLASSES
-    faces_vertices: list[tuple[int, ...]]
-    edges_foldAngle: np.ndarray = field(repr=False)   # (E,) degrees, valley positive
+    faces_vertices: tuple[tuple[int, ...], ...]
     printed_side: str = PRINTED_SIDE
     # Extensions (e.g. mounting tabs) append vertices with row label -1 and give
     # their rest positions here, in order: the REBO's own vertices keep theirs.
     extra_rest: np.ndarray | None = field(default=None, repr=False)
+    edges_foldAngle: np.ndarray = field(default=None, repr=False)   # type: ignore[assignment]  # (E,) deg, valley +
+
+    def __post_init__(self) -> None:
+        for name in ("vertices_coords", "vertices_rows", "vertices_slots", "edges_vertices", "edges_class",
+                     "extra_rest"):
+            object.__setattr__(self, name, frozen(getattr(self, name)))
+        object.__setattr__(self, "faces_vertices", tuple(tuple(int(v) for v in f) for f in self.faces_vertices))
+        angles = self.edges_foldAngle
+        if angles is None:
+            angles = fold_angles(self, self.rest_coords())
+        object.__setattr__(self, "edges_foldAngle", frozen(angles))
 
     @cached_property
     def edges_assignment(self) -> np.ndarray:
         out = np.where(self.edges_foldAngle < 0, "M", "V").astype("<U1")
         out[self.edges_class == CLASSES.index("outline")] = "B"
+        out.flags.writeable = False
         return out
 
     def class_names(self) -> np.ndarray:
@@ -154,11 +178,8 @@ def build_pattern(spec: ReboSpec) -> CreasePattern:
 
     edges, classes = _edges(vid, n, spec.n_layers)
     faces = _faces(vid)
-    pat = CreasePattern(spec=spec, vertices_coords=coords, vertices_rows=row[keep],
-                        vertices_slots=slot[keep], edges_vertices=edges, edges_class=classes,
-                        faces_vertices=faces, edges_foldAngle=np.zeros(len(edges)))
-    object.__setattr__(pat, "edges_foldAngle", fold_angles(pat, pat.rest_coords()))
-    return pat
+    return CreasePattern(spec=spec, vertices_coords=coords, vertices_rows=row[keep], vertices_slots=slot[keep],
+                         edges_vertices=edges, edges_class=classes, faces_vertices=tuple(faces))
 
 
 def _edges(vid: np.ndarray, n: int, n_layers: int) -> tuple[np.ndarray, np.ndarray]:

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import SpecError
 from ..tolerances import TOL
-from .layout import CLASSES, CreasePattern, fold_angles
+from .layout import CLASSES, CreasePattern
 
 ENDS = ("bottom", "top")
 
@@ -184,11 +184,10 @@ def add_mount_tabs(pattern: CreasePattern, count: int = 3, width: float = 10.0, 
         vertices_slots=np.concatenate([pattern.vertices_slots, np.full(k, -1)]),
         edges_vertices=np.vstack([edges, np.asarray([e[:2] for e in new_edges])]),
         edges_class=np.concatenate([classes, np.asarray([e[2] for e in new_edges])]),
-        faces_vertices=faces,
-        edges_foldAngle=np.zeros(len(edges) + len(new_edges)),
+        faces_vertices=tuple(faces),
         extra_rest=np.vstack(extra + [np.asarray(rest_new)]),
+        edges_foldAngle=None,             # derived anew from the rest state, tabs included
     )
-    object.__setattr__(new, "edges_foldAngle", fold_angles(new, new.rest_coords()))
     return new
 
 

@@ -37,6 +37,7 @@ from ..errors import SpecError
 from ..pattern.spec import ReboSpec
 from .model import PAPER_LAW, StiffnessModel, predict
 from .stress import effective_area
+from ..tolerances import TOL
 
 HOOKEAN_FRACTION = 0.8
 STACK_MODULUS_MPA = 100.0
@@ -84,7 +85,7 @@ class ForceStrokeCurve:
 
     @property
     def _ratio(self) -> float:
-        return max(self.solid_stiffness / self.stiffness, 1.0 + 1e-9)
+        return max(self.solid_stiffness / self.stiffness, 1.0 + TOL.bound)
 
     def force(self, stroke_mm: Any) -> np.ndarray:
         """Force (N) at compression ``stroke_mm`` (vectorised)."""

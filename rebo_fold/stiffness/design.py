@@ -38,6 +38,7 @@ from ..pattern.geometry import smallest_feasible_beta
 from ..pattern.spec import BUCKLING_WARN_DEG, ReboSpec
 from .curve import force_stroke
 from .model import PAPER_LAW, REFUSED, StiffnessModel, predict
+from ..tolerances import TOL
 
 TOLERANCE = 0.02         # relative error still counted as reaching the target
 FIT_ALLOWANCE = 0.2      # mm beyond the required clearance, for hand folding; the paper's 19-in-20 mm pair passes
@@ -180,7 +181,7 @@ def largest_nesting_inner(outer: ReboSpec, inner: ReboSpec, a_min: float, allowa
             return False
         return clearance(outer, cand) >= required_clearance(outer, cand) + allowance
 
-    lo, hi = math.ceil(a_min * 10 - 1e-9), math.floor(outer.base_side * 10 + 1e-9)
+    lo, hi = math.ceil(a_min * 10 - TOL.bound), math.floor(outer.base_side * 10 + TOL.bound)
     if lo > hi or not nests(lo):
         return None
     while lo < hi:                       # clearance falls as the inner grows: bisect the last good one
@@ -234,7 +235,7 @@ def design(target_N_per_m: float, *, model: StiffnessModel = PAPER_LAW, limits: 
 
     def grid(lo: float) -> np.ndarray:
         # the ends of the feasible range are included so that the reachable range is exact
-        g = np.arange(math.ceil(lo / grid_step - 1e-9) * grid_step, hi + 1e-9, grid_step)
+        g = np.arange(math.ceil(lo / grid_step - TOL.bound) * grid_step, hi + TOL.bound, grid_step)
         return np.unique(np.concatenate([[lo], g, [hi]]))
 
     cands: list[tuple[str, tuple[float, ...], str]] = []
@@ -403,7 +404,7 @@ def _check_inputs(target, tolerance, grid_step, top, limits: DesignLimits, model
     if top < 1:
         raise SpecError("top", f"= {top} must be >= 1", "top = 8")
     hi = model.domain.beta_range[1]
-    if limits.max_cone_angle > hi + 1e-9:
+    if limits.max_cone_angle > hi + TOL.bound:
         raise SpecError("max_cone_angle", f"= {limits.max_cone_angle:g} deg is above {hi:g} deg, the largest "
                         f"angle model '{model.name}' was measured on (and the paper's buckling limit is "
                         f"{BUCKLING_WARN_DEG:g} deg)", f"max_cone_angle = {hi:g}")

@@ -46,6 +46,7 @@ import numpy as np
 
 from ..errors import SpecError
 from ..pattern.spec import BUCKLING_WARN_DEG, ReboSpec
+from ..tolerances import TOL
 
 IN_DOMAIN, FLAGGED, REFUSED = 0, 1, 2
 
@@ -75,7 +76,7 @@ class Band:
 
     def classify(self, values: np.ndarray) -> np.ndarray:
         v = np.asarray(values, dtype=float)
-        eps = 1e-9 * max(1.0, abs(self.reference))
+        eps = TOL.bound * max(1.0, abs(self.reference))
         inside = (v >= self.exact[0] - eps) & (v <= self.exact[1] + eps)
         near = (v >= self.flag[0] - eps) & (v <= self.flag[1] + eps)
         return np.where(inside, IN_DOMAIN, np.where(near, FLAGGED, REFUSED)).astype(np.int8)
@@ -122,7 +123,7 @@ class Domain:
         """Vectorised: IN_DOMAIN, FLAGGED or REFUSED per candidate (broadcast over params)."""
         beta = np.asarray(params["cone_angle"], dtype=float)
         lo, hi = self.beta_range
-        status = np.where((beta >= lo - 1e-9) & (beta <= hi + 1e-9), IN_DOMAIN, REFUSED).astype(np.int8)
+        status = np.where((beta >= lo - TOL.bound) & (beta <= hi + TOL.bound), IN_DOMAIN, REFUSED).astype(np.int8)
         for band in self.bands:
             if band.parameter in params:
                 status = np.maximum(status, band.classify(params[band.parameter]))
@@ -131,7 +132,7 @@ class Domain:
     def check(self, spec: ReboSpec, model_name: str) -> tuple[str, ...]:
         """The flags for ``spec``; raises SpecError naming the first refused parameter."""
         lo, hi = self.beta_range
-        if not lo - 1e-9 <= spec.cone_angle <= hi + 1e-9:
+        if not lo - TOL.bound <= spec.cone_angle <= hi + TOL.bound:
             near = min(max(spec.cone_angle, lo), hi)
             raise SpecError("cone_angle", f"= {_fmt(spec.cone_angle)} deg is outside the range "
                             f"[{_fmt(lo)}, {_fmt(hi)}] deg that model '{model_name}' was measured on "
