@@ -68,3 +68,6 @@ def test_reference_fold_library_rebuilds_our_faces_and_converts_to_oripa(tmp_pat
     seen = json.loads(out)
     assert seen["rebuilt"] == seen["ours"] == len(pat.faces_vertices)   # same planar faces from our edges
     assert seen["opx_lines"] == seen["edges"] == len(pat.edges_vertices)
+    # the library renumbers our per-edge classes with the edges it keeps (they are named edges_...)
+    kept = [c for i, c in enumerate(pat.class_names().tolist()) if i % 3 != 0]
+    assert seen["kept_edges"] == len(kept) and seen["kept_classes"] == kept

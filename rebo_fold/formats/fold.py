@@ -3,7 +3,9 @@
 Given a ``CreasePattern`` this writes the flat frame (``creasePattern``, mm).
 Given an object with ``.pattern`` and ``.coords3d`` (a folded REBO) it adds
 a ``file_frames`` entry of class ``foldedForm`` with the 3D coordinates and
-the same topology.  Extra data sits under the ``rebo:`` namespace.
+the same topology.  Extra data sits under the ``rebo:`` namespace; a per-edge
+field is named with the element prefix (``edges_rebo:class``), because FOLD
+tools renumber every ``edges_...`` array when they edit edges, and only those.
 """
 
 from __future__ import annotations
@@ -16,6 +18,16 @@ import numpy as np
 from .. import __version__
 from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern
 from ..tolerances import TOL
+
+
+EDGE_CLASS_KEY = "edges_rebo:class"
+OLD_EDGE_CLASS_KEY = "rebo:edges_class"      # rebo_fold 0.1.0 files: read, never written
+
+
+def edge_classes(data: dict[str, Any]) -> list[str] | None:
+    """The crease class of every edge of a FOLD dict we wrote (either key), or None."""
+    classes = data.get(EDGE_CLASS_KEY, data.get(OLD_EDGE_CLASS_KEY))
+    return None if classes is None else list(classes)
 
 
 def _coords(a: np.ndarray) -> list[list[float]]:
@@ -45,7 +57,7 @@ def fold_dict(obj: Any) -> dict[str, Any]:
         "frame_unit": "mm",
         "vertices_coords": _coords(pat.vertices_coords),
         **_topology(pat),
-        "rebo:edges_class": pat.class_names().tolist(),
+        EDGE_CLASS_KEY: pat.class_names().tolist(),
         "rebo:printed_side": pat.printed_side,
         "rebo:spec": pat.spec.to_dict(),
     }
