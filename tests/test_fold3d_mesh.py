@@ -99,7 +99,7 @@ def test_crossing_test_tells_touching_from_crossing():
 def test_paper_rule_reports_its_strain():
     spec = make(6, 35.0, 4.0, theta_rule="paper")
     f = fold(spec)
-    assert 0.005 < f.max_strain < 0.03          # SPEC: about 1.7 % near 35 degrees
+    assert 0.005 < f.max_strain < 0.03          # docs/pattern.md: the paper's rule strains 0.9-2.5 %
     assert not f.is_isometric
     assert f.max_planarity <= TOL.planarity      # the 3D state is the exact frustum: planar faces
     assert "%" in strain_note(f) and "paper" in strain_note(f)

@@ -97,7 +97,7 @@ def test_printed_side_is_outside():
 
 
 def test_fold_assignment_matches_the_published_unit_cell():
-    # SPEC.md, tuck 0: mountain = layer boundaries, vertical creases, short waist;
+    # the group's public tubular-origami code, tuck 0: mountain = layer boundaries, vertical creases, short waist;
     # valley = long waist and the diagonals (printed side outside)
     pat = build_pattern(ReboSpec(tuck=0, cone_angle=35))
     names, assign = pat.class_names(), pat.edges_assignment

@@ -24,7 +24,7 @@ def test_from_paper_uses_reading_b():
 
 @pytest.mark.parametrize("beta,drop", [(15, 21.5), (25, 12.4), (45, 5.8)])
 def test_side_drop_matches_spec_md(beta, drop):
-    # SPEC.md: 21.5 mm at 15, 12.4 at 25, 5.8 at 45 deg for n = 6, dz = 10 (to 0.05 mm)
+    # side drop dz tan(pi/n) cot(beta): 21.5 mm at 15, 12.4 at 25, 5.8 at 45 deg for n = 6, dz = 10 (to 0.05 mm)
     assert side_drop(6, 10, math.radians(beta)) == pytest.approx(drop, abs=0.05)
 
 

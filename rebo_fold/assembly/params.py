@@ -4,7 +4,7 @@ Units at this interface: mm for lengths, N/m for stiffness, N·m for motor
 torque.  The paper (arXiv 1910.13584) gives ``l_max = 88 mm``,
 ``l_min = 66 mm`` and ``K_s = 1035 N/m`` per spring; it gives neither the
 plate circumradius ``d`` nor the pulley radius ``r_p``, so the defaults
-``d = 35 mm`` (SPEC) and ``r_p = 10 mm`` (a 20 mm diameter tendon spool, our
+``d = 35 mm`` and ``r_p = 10 mm`` (a 20 mm diameter tendon spool, our
 choice) are assumptions.  With ``r_p = 10 mm`` the paper's ``l_min`` follows
 from the torque limit ``tau_c = 0.2277 N·m``
 (``l_min = l_max − (tau_c / r_p) / K_s``), see :meth:`from_torque_limit`.

@@ -1,4 +1,5 @@
-"""Derived geometry of a REBO: the closed-form relations of SPEC.md.
+"""Derived geometry of a REBO: the closed-form relations of the paper
+(Chen et al., arXiv 1910.13584) and the exact n-gon rule of docs/pattern.md.
 
 Everything here is in radians and millimetres.  ``Geometry`` collects every
 derived quantity of one spec; the free functions are the formulas, so the

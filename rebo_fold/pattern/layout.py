@@ -263,7 +263,7 @@ def fold_angles(pat: CreasePattern, coords3d: np.ndarray) -> np.ndarray:
     cos = np.einsum("ij,ij->i", n1, n2)
     angles[inner] = np.degrees(np.arctan2(sin, cos))
     flat = pat.mask(*FLAT_FOLDS)
-    angles[flat] = -180.0     # fins fold flat as mountains from the printed side (SPEC)
+    angles[flat] = -180.0     # fins fold flat as mountains seen from the printed side
     return angles
 
 

@@ -3,7 +3,7 @@
 Interface units are millimetres and degrees; ``spec.geometry`` gives the
 derived quantities in millimetres and radians.
 
-Reading of the paper's ``a_o, b_o`` (SPEC.md, open question 1): we take
+Reading of the paper's ``a_o, b_o`` (docs/pattern.md, "Reading of the paper's a, b"): we take
 *reading B* — ``a`` is the larger polygon side (``base_side``) and ``b`` the
 tuck width (``tuck``).  Under reading A (larger side ``a - b``) the paper's
 own juggler double layer could not nest (inner larger side 19 mm, outer
