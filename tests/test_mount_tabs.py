@@ -94,7 +94,7 @@ def test_exporters_draw_the_tabbed_pattern():
     assert outline.area == pytest.approx(loop_area(pat), rel=1e-6)
     # the hinges are mountain scores of their own length, 10 mm each
     fold = json.loads(render(pat, "fold"))
-    classes = fold["rebo:edges_class"]
+    classes = fold["edges_rebo:class"]
     hinge = [i for i, c in enumerate(classes) if c == "mount_hinge"]
     assert len(hinge) == 6 and all(fold["edges_assignment"][i] == "M" for i in hinge)
     assert all(fold["edges_foldAngle"][i] == pytest.approx(-45.0) for i in hinge)
