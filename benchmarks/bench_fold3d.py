@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import argparse
 
+from timing import timed
+
 from rebo_fold.fold3d import fold, solidify
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
-from timing import timed
 
 
 def _designs():
@@ -28,18 +29,18 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    solidify(fold(ReboSpec(n_layers=1)).layers).mesh          # warm up imports
+    _ = solidify(fold(ReboSpec(n_layers=1)).layers).mesh      # warm up imports
     print(f"{'design':<18}{'faces':>8}{'mesh s':>9}{'solid s':>9}{'export s':>10}{'total s':>9}"
           f"{'us/face':>9}{'vol/(A t)':>11}")
     for name, design in _designs():
         repeat = args.repeat if "200" not in name else 1
-        t_mesh, folded = timed(lambda: fold(design), repeat)
+        t_mesh, folded = timed(lambda design=design: fold(design), repeat)
         _ = folded.mesh
         faces = sum(len(layer.pattern.faces_vertices) for layer in folded.layers)
         # a fresh fold each time: solids are cached per folded layer
-        t_solid, solid = timed(lambda: solidify(fold(design).layers), repeat)
+        t_solid, solid = timed(lambda design=design: solidify(fold(design).layers), repeat)
         t_solid = max(t_solid - t_mesh, 0.0)
-        t_export, _ = timed(lambda: solidify(fold(design).layers).mesh, 1)
+        t_export, _ = timed(lambda design=design: solidify(fold(design).layers).mesh, 1)
         t_export = max(t_export - t_solid - t_mesh, 0.0)
         total = t_mesh + t_solid
         print(f"{name:<18}{faces:>8}{t_mesh:>9.3f}{t_solid:>9.3f}{t_export:>10.3f}{total:>9.3f}"

@@ -11,8 +11,6 @@ from __future__ import annotations
 from timing import timed
 
 
-
-
 def main() -> None:
     from rebo_fold.assembly.juggling import JugglingModel, simulate
     from rebo_fold.assembly.juggling_map import basin, fixed_point

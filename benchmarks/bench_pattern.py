@@ -12,13 +12,12 @@ import subprocess
 import sys
 import time
 
+from timing import best_of
+
 from rebo_fold.formats import render
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
-from timing import best_of
-
-
 
 
 def three_formats(specs) -> None:
@@ -36,8 +35,8 @@ def main() -> None:
              ("24 x 200", [ReboSpec(n_sides=24, n_layers=200, cone_angle=70, base_side=30, glue_tab=3)], 4800)]
     print(f"{'case':<30}{'cells':>7}{'pattern ms':>12}{'svg+dxf+fold ms':>17}{'us/cell':>9}")
     for name, specs, cells in cases:
-        t_pat = best_of(lambda: [build_pattern(s) for s in specs], 3)
-        t_all = best_of(lambda: three_formats(specs), 3)
+        t_pat = best_of(lambda specs=specs: [build_pattern(s) for s in specs], 3)
+        t_all = best_of(lambda specs=specs: three_formats(specs), 3)
         print(f"{name:<30}{cells:>7}{t_pat * 1e3:>12.1f}{t_all * 1e3:>17.1f}{t_all / cells * 1e6:>9.0f}")
     runs = []
     for _ in range(5):

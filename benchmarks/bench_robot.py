@@ -10,9 +10,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
 from timing import best_of
-
-
 
 
 def main() -> None:
@@ -20,10 +19,10 @@ def main() -> None:
     from rebo_fold.assembly.checks import robot_checks
     from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
     from rebo_fold.assembly.preview import assembly_parts
-    from rebo_fold.formats.robot_preview import glb_bytes, preview_png
     from rebo_fold.assembly.pulley import pulley_mesh
     from rebo_fold.assembly.robot import RobotSpec
     from rebo_fold.formats.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+    from rebo_fold.formats.robot_preview import glb_bytes, preview_png
     from rebo_fold.jobs import robot as robot_job
 
     robot = RobotSpec()

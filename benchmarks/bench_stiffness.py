@@ -15,12 +15,10 @@ import sys
 import time
 
 import numpy as np
+from timing import best_of
 
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness import design, predict, sweep
-from timing import best_of
-
-
 
 
 def million_candidates(n: int = 1_000_000) -> dict[str, np.ndarray]:

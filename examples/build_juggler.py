@@ -11,17 +11,17 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from rebo_fold import jobs
 from rebo_fold.assembly.bom import build_bom
-from rebo_fold.formats.bom import bom_markdown
 from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
 from rebo_fold.assembly.preview import assembly_parts
-from rebo_fold.formats.robot_preview import preview_png
 from rebo_fold.assembly.pulley import pulley_mesh
 from rebo_fold.assembly.robot import RobotSpec
+from rebo_fold.formats import render
+from rebo_fold.formats.bom import bom_markdown
 from rebo_fold.formats.drawing import build_drawing
 from rebo_fold.formats.plate2d import plate_drawing, render_plate_png
-from rebo_fold import jobs
-from rebo_fold.formats import render
+from rebo_fold.formats.robot_preview import preview_png
 from rebo_fold.outputs import atomic_write, write_result
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rebo_fold.formats import render
-from rebo_fold.outputs import atomic_write
 from rebo_fold.fold3d import check_self_contacts, fold, measurements, solidify
-from rebo_fold.formats.text import format_measurements
 from rebo_fold.fold3d.mesh import strain_note
+from rebo_fold.formats import render
+from rebo_fold.formats.text import format_measurements
+from rebo_fold.outputs import atomic_write
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
 

@@ -16,11 +16,11 @@ import numpy as np
 
 from rebo_fold.assembly import juggling_map as jm
 from rebo_fold.assembly import kinematics as kin
-from rebo_fold.formats import juggler_plots as plots
 from rebo_fold.assembly import trajectory as tr
 from rebo_fold.assembly.juggling import BALLS, JugglingModel, simulate
 from rebo_fold.assembly.params import JugglerParams
 from rebo_fold.assembly.workspace import boundary_edges, boundary_mesh, summarize
+from rebo_fold.formats import juggler_plots as plots
 from rebo_fold.outputs import atomic_write
 
 IMG = Path(__file__).resolve().parent.parent / "docs" / "img"

@@ -19,11 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
+from rebo_fold.formats.stiffness_plot import plot_png
 from rebo_fold.outputs import atomic_write
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness import PAPER_LAW, design, force_stroke, predict, robot_stiffness
-from rebo_fold.formats.stiffness_plot import plot_png
 from rebo_fold.stiffness.design import FIT_ALLOWANCE, largest_nesting_inner
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -40,7 +40,8 @@ _EXPORTS = {
     "write_patterns": "rebo_fold.api",
 }
 
-__all__ = sorted(_EXPORTS) + ["__version__", "jobs"]
+__all__ = ["CreasePattern", "DoubleSpec", "JobResult", "ReboSpec", "SpecError", "ThetaRule", "__version__",
+           "build_pattern", "export", "jobs", "preset", "render", "rest_state", "write_patterns", "write_result"]
 
 
 def __getattr__(name: str) -> Any:

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Mapping
 
 UNITS: Mapping[str, str] = MappingProxyType({
     "length": "mm", "area": "mm^2", "volume": "mm^3", "force": "N", "time": "s", "angle": "deg",

@@ -8,15 +8,14 @@ import pytest
 from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
-from rebo_fold.formats.bom import bom_json, bom_markdown
-from rebo_fold.assembly.bom import (ACRYLIC_DENSITY, PAPER_BODY_MASS_G, build_bom,
-                                    tendon_length)
+from rebo_fold.assembly.bom import ACRYLIC_DENSITY, PAPER_BODY_MASS_G, build_bom, tendon_length
 from rebo_fold.assembly.checks import stroke_report
 from rebo_fold.assembly.params import JugglerParams
 from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
 from rebo_fold.assembly.pulley import pulley_mesh
 from rebo_fold.assembly.robot import PlateSpec, RobotSpec
 from rebo_fold.fold3d.measure import AREAL_DENSITY_G_M2
+from rebo_fold.formats.bom import bom_json, bom_markdown
 
 
 def make_bom(robot: RobotSpec):

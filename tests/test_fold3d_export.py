@@ -10,12 +10,12 @@ import zipfile
 import numpy as np
 import pytest
 import trimesh
-
 from fold3d_grid import make
+
+from rebo_fold.fold3d import fold, solidify
 from rebo_fold.formats import REGISTRY, export, render
 from rebo_fold.formats.mesh3d import GLB_SCALE, MESH_FORMATS
 from rebo_fold.jobs import fold as fold_job
-from rebo_fold.fold3d import fold, solidify
 from rebo_fold.pattern.presets import preset
 
 NS3MF = "{http://schemas.microsoft.com/3dmanufacturing/core/2015/02}"

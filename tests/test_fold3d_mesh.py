@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 import trimesh
-
 from fold3d_grid import grid, label, make
+
 from rebo_fold.errors import SpecError
 from rebo_fold.fold3d import FoldedDouble, FoldedRebo, check_self_contacts, fold, fold_pair
 from rebo_fold.fold3d.contact import crossings, mesh_clearance, self_contacts

@@ -7,13 +7,13 @@ import io
 import numpy as np
 import pytest
 import trimesh
-
 from fold3d_grid import SIDES, grid, label, make
-from rebo_fold.formats import render
+
 from rebo_fold.fold3d import CapOptions, fold, measurements, solidify
 from rebo_fold.fold3d.measure import AREAL_DENSITY_G_M2, PAPER_DOUBLE_REBO_MASS_G
 from rebo_fold.fold3d.solid import ply_levels, sheet_solid
 from rebo_fold.fold3d.thicken import face_planes
+from rebo_fold.formats import render
 from rebo_fold.pattern.presets import preset
 
 THIN = 0.05     # mm: a thin sheet, where even the flattest cones lose little

@@ -114,7 +114,7 @@ def test_unreachable_target_names_limit_and_a_reachable_point():
     assert kin.reachable(p, near)
     with pytest.raises(SpecError, match="l_max = 88"):
         kin.inverse(p, [0.0, 0.0, 95.0])
-    with pytest.raises(SpecError, match="z = .* must be > 0"):
+    with pytest.raises(SpecError, match=r"z = .* must be > 0"):
         kin.position_to_lengths(p, [1.0, 1.0, -3.0])
 
 

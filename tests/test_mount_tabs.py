@@ -13,8 +13,8 @@ import pytest
 from shapely.geometry import Polygon
 
 from rebo_fold.errors import SpecError
-from rebo_fold.formats import render
 from rebo_fold.fold3d.mesh import triangulate
+from rebo_fold.formats import render
 from rebo_fold.pattern.layout import build_pattern, face_normals
 from rebo_fold.pattern.mount_tabs import MountTabs, add_mount_tabs, tab_hinges
 from rebo_fold.pattern.spec import ReboSpec

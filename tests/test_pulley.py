@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 import trimesh
 
-from rebo_fold.assembly.pulley import PulleyGeometry, pulley_mesh, pulley_solid
-from rebo_fold.formats import render
 from rebo_fold.assembly.params import JugglerParams
+from rebo_fold.assembly.pulley import PulleyGeometry, pulley_mesh, pulley_solid
 from rebo_fold.assembly.robot import PulleySpec, RobotSpec
 from rebo_fold.errors import SpecError
+from rebo_fold.formats import render
 
 
 @pytest.mark.parametrize("radius,spec", [(10.0, PulleySpec()), (6.0, PulleySpec(bore=4.2, hub_diameter=12.0)),

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from rebo_fold.errors import SpecError
+from rebo_fold.formats.stiffness_plot import plot_png
+from rebo_fold.formats.text import ascii_plot
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness import effective_area, force_stroke, predict, stack_height, stress_strain
-from rebo_fold.formats.stiffness_plot import plot_png
-from rebo_fold.formats.text import ascii_plot
 from rebo_fold.stiffness.curve import ForceStrokeCurve
 
 SPEC = ReboSpec(cone_angle=35, base_side=20, tuck=6)

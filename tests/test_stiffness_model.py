@@ -12,8 +12,7 @@ from rebo_fold.errors import SpecError
 from rebo_fold.pattern.double import DoubleSpec
 from rebo_fold.pattern.presets import preset
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness import (PAPER_LAW, fit_calibration, load_calibration, parallel, predict, robot_stiffness,
-                                 series)
+from rebo_fold.stiffness import PAPER_LAW, fit_calibration, load_calibration, parallel, predict, robot_stiffness, series
 from rebo_fold.stiffness.model import FLAGGED, IN_DOMAIN, REFUSED, spec_params
 
 TRUTH = json.loads((Path(__file__).parent / "data" / "paper_stiffness.json").read_text())
@@ -57,7 +56,7 @@ def test_reported_singles_lie_within_the_fit_scatter(single):
 
 def test_a_second_size_at_the_same_angle_is_not_in_domain():
     # 700 N/m at 35 deg for another size vs 540 for the specimen: size matters, so a large change is refused
-    other = [s for s in TRUTH["singles"] if "note" in s][0]
+    other = next(s for s in TRUTH["singles"] if "note" in s)
     assert other["stiffness"] / predict(specimen(other["cone_angle"])).stiffness > 1.3
     with pytest.raises(SpecError) as exc:
         predict(specimen(35, base_side=26))

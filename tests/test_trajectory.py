@@ -22,7 +22,7 @@ def test_paper_circles_are_feasible_and_exact(radius, plane, axes):
     path = tr.circle(P, radius, plane, period=2.0, rate=100.0)
     centre = np.array([0.0, 0.0, 77.0])
     offset = path.points - centre
-    fixed = [k for k in range(3) if k not in axes][0]
+    fixed = next(k for k in range(3) if k not in axes)
     assert np.allclose(offset[:, fixed], 0.0)
     assert np.allclose(np.linalg.norm(offset, axis=1), radius)
     assert np.allclose(path.points[0], path.points[-1])                  # closed

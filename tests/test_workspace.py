@@ -10,8 +10,8 @@ import trimesh
 
 from rebo_fold.assembly import kinematics as kin
 from rebo_fold.assembly import workspace as ws
-from rebo_fold.formats import render as mesh_render
 from rebo_fold.assembly.params import JugglerParams
+from rebo_fold.formats import render as mesh_render
 
 PARAMS = [JugglerParams(), JugglerParams(d=25.0, l_max=100.0, l_min=60.0)]
 

@@ -16,8 +16,6 @@ the paper's plates and paddle are not specified), and the BOM says by how much.
 
 from __future__ import annotations
 
-import json
-import math
 from typing import Any
 
 import numpy as np

@@ -13,9 +13,9 @@ from itertools import combinations
 from typing import Any
 
 from ..errors import SpecError
+from ..tolerances import TOL
 from .plates import PlateLayout, plate_layout, tabbed_patterns
 from .robot import RobotSpec
-from ..tolerances import TOL
 
 TAB_FOLD_OVER = 2.0      # mm of tab beyond the plate, to fold flat and tape under it
 

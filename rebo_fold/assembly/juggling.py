@@ -47,8 +47,8 @@ import numpy as np
 
 from ..choices import Separation
 from ..errors import SpecError
-from .params import JugglerParams
 from ..tolerances import TOL
+from .params import JugglerParams
 
 GRAVITY = 9.81   # m/s²
 
@@ -118,7 +118,7 @@ class JugglingModel:
             raise SpecError("flight", f"= {self.flight!r} is not a flight solver", "exact or ivp")
         object.__setattr__(self, "separation", Separation(self.separation))
 
-    def replace(self, **changes) -> "JugglingModel":
+    def replace(self, **changes) -> JugglingModel:
         return replace(self, **changes)
 
     @property

@@ -95,7 +95,7 @@ class JugglerParams:
         return worst
 
     @classmethod
-    def from_torque_limit(cls, torque_limit: float, **kwargs) -> "JugglerParams":
+    def from_torque_limit(cls, torque_limit: float, **kwargs) -> JugglerParams:
         """Parameters whose ``l_min`` comes from the motor torque limit ``tau_c`` (N·m).
 
         ``l_min = l_max − (tau_c / r_p) / K_s``: the motor can hold a spring

@@ -34,7 +34,7 @@ TENDON_RADIUS = 0.5      # drawn thicker than the real line so it shows
 class Part:
     name: str
     kind: str                 # plate, spring-outer, spring-inner, pulley, tendon, sensor
-    mesh: "trimesh.Trimesh"   # mm, robot frame
+    mesh: trimesh.Trimesh   # mm, robot frame
 
 
 def _z_rotation(deg: float) -> np.ndarray:
@@ -42,7 +42,7 @@ def _z_rotation(deg: float) -> np.ndarray:
     return np.array([[math.cos(a), -math.sin(a), 0.0], [math.sin(a), math.cos(a), 0.0], [0.0, 0.0, 1.0]])
 
 
-def _trimesh(vertices, faces, kind: str) -> "trimesh.Trimesh":
+def _trimesh(vertices, faces, kind: str) -> trimesh.Trimesh:
     import trimesh
 
     m = trimesh.Trimesh(np.asarray(vertices, dtype=float), np.asarray(faces), process=False)
@@ -50,7 +50,7 @@ def _trimesh(vertices, faces, kind: str) -> "trimesh.Trimesh":
     return m
 
 
-def _manifold_mesh(solid, kind: str) -> "trimesh.Trimesh":
+def _manifold_mesh(solid, kind: str) -> trimesh.Trimesh:
     m = solid.to_mesh64()
     return _trimesh(np.asarray(m.vert_properties)[:, :3], np.asarray(m.tri_verts), kind)
 
@@ -97,7 +97,7 @@ def pulley_frames(robot: RobotSpec) -> list[np.ndarray]:
     return frames
 
 
-def _rod(p: np.ndarray, q: np.ndarray, radius: float, kind: str) -> "trimesh.Trimesh":
+def _rod(p: np.ndarray, q: np.ndarray, radius: float, kind: str) -> trimesh.Trimesh:
     import trimesh
 
     m = trimesh.creation.cylinder(radius=radius, segment=np.stack([p, q]), sections=12)

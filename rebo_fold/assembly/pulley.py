@@ -53,7 +53,7 @@ class PulleyGeometry:
         return 0.5 * (self.core_start + self.core_end)
 
 
-def pulley_solid(radius: float, spec: PulleySpec = PulleySpec()) -> "manifold3d.Manifold":
+def pulley_solid(radius: float, spec: PulleySpec = PulleySpec()) -> manifold3d.Manifold:
     """The spool as one manifold solid."""
     from manifold3d import Manifold
 
@@ -89,7 +89,7 @@ def _op(name: str):
     return getattr(manifold3d.OpType, name)
 
 
-def pulley_mesh(radius: float, spec: PulleySpec = PulleySpec()) -> "trimesh.Trimesh":
+def pulley_mesh(radius: float, spec: PulleySpec = PulleySpec()) -> trimesh.Trimesh:
     import trimesh
 
     m = pulley_solid(radius, spec).to_mesh64()

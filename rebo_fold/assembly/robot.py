@@ -236,7 +236,7 @@ class RobotSpec:
     def spring_length(self) -> float:
         return self.spring.outer.geometry.rest_length
 
-    def replace(self, **changes: Any) -> "RobotSpec":
+    def replace(self, **changes: Any) -> RobotSpec:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
@@ -253,7 +253,7 @@ class RobotSpec:
         }
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "RobotSpec":
+    def from_dict(cls, data: dict[str, Any]) -> RobotSpec:
         """From TOML-shaped tables: [params] [spring.outer] [spring.inner] [tabs] [plate] [sensor]
         [motor] [pulley] [tendon] and a top-level ``motor_torque``; every table is optional."""
         tables = {"params": JugglerParams, "tabs": MountTabs, "plate": PlateSpec, "sensor": SensorSpec,

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import SpecError
+from ..tolerances import TOL
 from .kinematics import LIMIT_TOL, length_margin, lengths_to_motor_angles, position_to_lengths
 from .params import JugglerParams
-from ..tolerances import TOL
 
 PLANES = {"horizontal": (0, 1), "vertical": (0, 2), "vertical-xz": (0, 2), "vertical-yz": (1, 2)}
 
@@ -74,7 +74,7 @@ def circle(params: JugglerParams, radius: float = 7.0, plane: str = "horizontal"
         if not (np.isfinite(value) and value > 0):
             raise SpecError(name, f"= {value!r} must be positive", f"{name} = 1")
     center = workspace_center(params) if center is None else tuple(float(c) for c in center)
-    n = max(int(round(cycles * period * rate)), 8) + 1
+    n = max(round(cycles * period * rate), 8) + 1
     t = np.linspace(0.0, cycles * period, n)
     points = _circle_points(center, radius, plane, 2 * np.pi * t / period)
     return _plan(params, t, points, kind="circle", radius=float(radius), center=center, plane=plane)

@@ -26,7 +26,7 @@ class _ReboGroup(TyperGroup):
 
     def invoke(self, ctx):  # type: ignore[override]
         try:
-            from typer._click.exceptions import BadParameter, UsageError   # newer typer ships its own click
+            from typer._click.exceptions import BadParameter, UsageError  # newer typer ships its own click
         except ImportError:  # pragma: no cover
             from click.exceptions import BadParameter, UsageError
 
@@ -80,12 +80,7 @@ def _root(
 
 
 # Command modules register themselves on import (each keeps its imports lazy).
-from . import pattern_cmds  # noqa: E402,F401
-from . import build_cmds  # noqa: E402,F401
-from . import robot_cmds  # noqa: E402,F401
-from . import fold_cmds  # noqa: E402,F401
-from . import juggler_cmds  # noqa: E402,F401
-from . import stiffness_cmds  # noqa: E402,F401
+from . import build_cmds, fold_cmds, juggler_cmds, pattern_cmds, robot_cmds, stiffness_cmds  # noqa: E402, F401
 
 
 def main() -> None:
@@ -93,4 +88,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    main()
+    sys.exit(0)

@@ -8,9 +8,23 @@ from typing import Annotated, Optional
 import typer
 
 from . import app
-from .spec_options import (BaseSideOpt, ConeAngleOpt, ForceOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, print_files, say,
-                           write_bundle)
+from .spec_options import (
+    BaseSideOpt,
+    ConeAngleOpt,
+    ForceOpt,
+    GlueTabOpt,
+    LayerHeightOpt,
+    LayersOpt,
+    PresetOpt,
+    SidesOpt,
+    SpecFileOpt,
+    ThetaRuleOpt,
+    ThicknessOpt,
+    TuckOpt,
+    print_files,
+    say,
+    write_bundle,
+)
 
 
 @app.command()

@@ -9,9 +9,26 @@ import typer
 
 from ..choices import FoldFormat, Part, View, names
 from . import app
-from .spec_options import (BaseSideOpt, ConeAngleOpt, ForceOpt, GlueTabOpt, LayerHeightOpt, LayersOpt, PresetOpt,
-                           SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, design, echo_json,
-                           print_files, say, warn, write_bundle)
+from .spec_options import (
+    BaseSideOpt,
+    ConeAngleOpt,
+    ForceOpt,
+    GlueTabOpt,
+    LayerHeightOpt,
+    LayersOpt,
+    PresetOpt,
+    SidesOpt,
+    SpecFileOpt,
+    ThetaRuleOpt,
+    ThicknessOpt,
+    TuckOpt,
+    design,
+    echo_json,
+    print_files,
+    say,
+    warn,
+    write_bundle,
+)
 
 PartOpt = Annotated[Part, typer.Option("--part", help="outer, inner or both (both adds the assembly); "
                                                       "single for a one-layer design.")]

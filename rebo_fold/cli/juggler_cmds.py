@@ -55,7 +55,7 @@ def _check(singles: dict[str, Path | None], out: Path | None, force: bool) -> No
             check_file(path, force, SUFFIXES[role], f"--{role}")
 
 
-def _write(result: "JobResult[Any]", singles: dict[str, Path | None], out: Path | None, force: bool) -> None:
+def _write(result: JobResult[Any], singles: dict[str, Path | None], out: Path | None, force: bool) -> None:
     """The single files the flags name, then the bundle (its clashes checked before any file is written)."""
     from ..outputs import check_result, write_file, write_result
 

@@ -9,9 +9,27 @@ import typer
 
 from ..choices import Part, Profile
 from . import app
-from .spec_options import (BaseSideOpt, ConeAngleOpt, ForceOpt, GlueTabOpt, JsonOpt, LayerHeightOpt, LayersOpt,
-                           PresetOpt, SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, design, echo_json,
-                           print_files, say, warn, write_bundle)
+from .spec_options import (
+    BaseSideOpt,
+    ConeAngleOpt,
+    ForceOpt,
+    GlueTabOpt,
+    JsonOpt,
+    LayerHeightOpt,
+    LayersOpt,
+    PresetOpt,
+    SidesOpt,
+    SpecFileOpt,
+    ThetaRuleOpt,
+    ThicknessOpt,
+    TuckOpt,
+    design,
+    echo_json,
+    print_files,
+    say,
+    warn,
+    write_bundle,
+)
 
 
 @app.command()
@@ -64,8 +82,10 @@ def pattern(
     out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("build"),
     force: ForceOpt = False,
     preview: Annotated[bool, typer.Option("--preview", help="Also write a PNG preview per part.")] = False,
-    perforate: Annotated[Optional[str], typer.Option("--perforate", help="Perforated scores CUT/BRIDGE mm, e.g. 2/1.")] = None,
-    kerf: Annotated[Optional[float], typer.Option("--kerf", help="Laser kerf, mm (cuts offset by kerf/2) (default 0).")] = None,
+    perforate: Annotated[Optional[str], typer.Option("--perforate", help="Perforated scores CUT/BRIDGE mm, e.g. 2/1.")]
+        = None,
+    kerf: Annotated[Optional[float], typer.Option("--kerf", help="Laser kerf, mm (cuts offset by kerf/2) (default 0).")]
+        = None,
     margin: Annotated[Optional[float], typer.Option("--margin", help="Blank border, mm (default 5).")] = None,
     label: Annotated[bool, typer.Option("--label/--no-label", help="Engrave a spec label.")] = True,
     glue_marks: Annotated[bool, typer.Option("--glue-marks/--no-glue-marks", help="Mark the glue area.")] = True,

@@ -12,19 +12,22 @@ from typing import TYPE_CHECKING, Annotated, Any, Optional
 
 import typer
 
+from ..pattern.spec import ThetaRule
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..outputs import JobResult
 
 PresetOpt = Annotated[Optional[str], typer.Option("--preset", help="Built-in design (see `rebo presets`).")]
-SpecFileOpt = Annotated[Optional[Path], typer.Option("--spec", help="TOML spec file: a spring table, or outer and inner tables.",
-                                                     exists=False, dir_okay=False)]
+SpecFileOpt = Annotated[Optional[Path], typer.Option(
+    "--spec", help="TOML spec file: a spring table, or outer and inner tables.", exists=False, dir_okay=False)]
 SidesOpt = Annotated[Optional[int], typer.Option("--sides", help="Polygon sides n_r (default 6).")]
 LayersOpt = Annotated[Optional[int], typer.Option("--layers", help="Bellows layers n_l (default 8).")]
 LayerHeightOpt = Annotated[Optional[float], typer.Option("--layer-height", help="Layer height dz, mm (default 10).")]
 ConeAngleOpt = Annotated[Optional[float], typer.Option("--cone-angle", help="Cone angle beta, degrees (default 45).")]
 BaseSideOpt = Annotated[Optional[float], typer.Option("--base-side", help="Larger polygon side, mm (default 20).")]
 TuckOpt = Annotated[Optional[float], typer.Option("--tuck", help="Tuck width b, mm (default 5).")]
-ThetaRuleOpt = Annotated[Optional[str], typer.Option("--theta-rule", help="exact (isometric) or paper (default exact).")]
+ThetaRuleOpt = Annotated[Optional[ThetaRule], typer.Option(
+    "--theta-rule", help="Trapezoid rule: exact (isometric) or paper (default exact).")]
 ThicknessOpt = Annotated[Optional[float], typer.Option("--thickness", help="Sheet thickness, mm (default 0.2).")]
 GlueTabOpt = Annotated[Optional[float], typer.Option("--glue-tab", help="Glue tab width, mm (default 6).")]
 ForceOpt = Annotated[bool, typer.Option("--force", help="Overwrite existing files.")]
@@ -43,7 +46,7 @@ def say(text: str) -> None:
     typer.echo(f"rebo: {text}", err=True)
 
 
-def warn(result: "JobResult[Any]") -> None:
+def warn(result: JobResult[Any]) -> None:
     """Each of a job's warnings, one stderr line each."""
     for w in result.warnings:
         typer.echo(f"rebo: warning: {w}", err=True)
@@ -55,14 +58,14 @@ def echo_json(report: Any) -> None:
     typer.echo(dumps_text(report))
 
 
-def write_bundle(result: "JobResult[Any]", out: Path, force: bool) -> Path:
+def write_bundle(result: JobResult[Any], out: Path, force: bool) -> Path:
     """Write a job's bundle to ``out`` (atomically, with its manifest); returns the manifest path."""
     from ..outputs import write_result
 
     return write_result(result, out, force)
 
 
-def print_files(result: "JobResult[Any]", out: Path, manifest: Path, *fields: str) -> None:
+def print_files(result: JobResult[Any], out: Path, manifest: Path, *fields: str) -> None:
     """One line per written file: path (fields of its manifest entry, bytes), then the manifest."""
     for f in result.bundle:
         shown = ", ".join(str(f.meta.get(k)) for k in fields)

@@ -9,9 +9,24 @@ import typer
 
 from ..choices import DesignKind
 from . import app
-from .spec_options import (BaseSideOpt, ConeAngleOpt, ForceOpt, GlueTabOpt, JsonOpt, LayerHeightOpt, LayersOpt,
-                           PresetOpt, SidesOpt, SpecFileOpt, ThetaRuleOpt, ThicknessOpt, TuckOpt, design,
-                           echo_json, warn)
+from .spec_options import (
+    BaseSideOpt,
+    ConeAngleOpt,
+    ForceOpt,
+    GlueTabOpt,
+    JsonOpt,
+    LayerHeightOpt,
+    LayersOpt,
+    PresetOpt,
+    SidesOpt,
+    SpecFileOpt,
+    ThetaRuleOpt,
+    ThicknessOpt,
+    TuckOpt,
+    design,
+    echo_json,
+    warn,
+)
 
 PlotOpt = Annotated[Optional[Path], typer.Option("--plot", help="Write the force-stroke plot to FILE.png.",
                                                  dir_okay=False)]

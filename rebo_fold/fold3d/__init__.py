@@ -12,8 +12,6 @@ frame.  trimesh and manifold3d load only when a mesh or solid is asked for.
 
 from __future__ import annotations
 
-from typing import Union
-
 from ..pattern.double import DoubleSpec
 from ..pattern.spec import ReboSpec
 from .double import FoldedDouble, fold_double, fold_pair
@@ -21,7 +19,7 @@ from .measure import measurements
 from .mesh import FoldedRebo, check_self_contacts, fold_layer
 from .solid import CapOptions, Solid, solidify
 
-Folded = Union[FoldedRebo, FoldedDouble]
+Folded = FoldedRebo | FoldedDouble
 
 
 def fold(design: ReboSpec | DoubleSpec, part: str = "single") -> Folded:
@@ -31,5 +29,17 @@ def fold(design: ReboSpec | DoubleSpec, part: str = "single") -> Folded:
     return fold_layer(design, part)
 
 
-__all__ = ["fold", "fold_layer", "fold_pair", "fold_double", "FoldedRebo", "FoldedDouble", "Folded",
-           "solidify", "Solid", "CapOptions", "measurements", "check_self_contacts"]
+__all__ = [
+    "CapOptions",
+    "Folded",
+    "FoldedDouble",
+    "FoldedRebo",
+    "Solid",
+    "check_self_contacts",
+    "fold",
+    "fold_double",
+    "fold_layer",
+    "fold_pair",
+    "measurements",
+    "solidify",
+]

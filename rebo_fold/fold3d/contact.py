@@ -20,8 +20,8 @@ not with the product of the mesh sizes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -44,7 +44,8 @@ def candidate_pairs(a: np.ndarray, b: np.ndarray | None = None, margin: float = 
         keep = np.linalg.norm(ca[pairs[:, 0]] - ca[pairs[:, 1]], axis=1) <= ra[pairs[:, 0]] + ra[pairs[:, 1]] + margin
         pairs = pairs[keep]
         lo, hi = a.min(axis=1), a.max(axis=1)
-        keep = ((lo[pairs[:, 0]] <= hi[pairs[:, 1]] + margin) & (lo[pairs[:, 1]] <= hi[pairs[:, 0]] + margin)).all(axis=1)
+        keep = ((lo[pairs[:, 0]] <= hi[pairs[:, 1]] + margin)
+                & (lo[pairs[:, 1]] <= hi[pairs[:, 0]] + margin)).all(axis=1)
         return pairs[keep]
     cb, rb = _centres_radii(b)
     hits = cKDTree(ca).query_ball_tree(cKDTree(cb), ra.max() + rb.max() + margin)

@@ -51,7 +51,7 @@ class FoldedDouble:
         return DoubleSpec(outer=self.outer.spec, inner=self.inner.spec)
 
     @cached_property
-    def mesh(self) -> "trimesh.Trimesh":
+    def mesh(self) -> trimesh.Trimesh:
         import trimesh
 
         m = trimesh.util.concatenate([self.outer.mesh, self.inner.mesh])
@@ -95,4 +95,4 @@ def layer_of(folded: FoldedDouble, part: str) -> FoldedRebo:
     return getattr(folded, part)
 
 
-__all__ = ["FoldedDouble", "fold_pair", "fold_double", "contact_gap"]
+__all__ = ["FoldedDouble", "contact_gap", "fold_double", "fold_pair"]

@@ -81,14 +81,14 @@ class FoldedRebo:
     part: str = "single"
 
     @cached_property
-    def mesh(self) -> "trimesh.Trimesh":
+    def mesh(self) -> trimesh.Trimesh:
         import trimesh
 
         return trimesh.Trimesh(self.coords3d, self.triangles, process=False, validate=False,
                                metadata={"units": "mm", "part": self.part})
 
     @property
-    def layers(self) -> list["FoldedRebo"]:
+    def layers(self) -> list[FoldedRebo]:
         """The layers of this fold (one), as ``FoldedDouble.layers`` lists two."""
         return [self]
 

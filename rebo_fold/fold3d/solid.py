@@ -37,14 +37,14 @@ class CapOptions:
     segments: int = 96
 
 
-def _manifold(verts: np.ndarray, tris: np.ndarray) -> "manifold3d.Manifold":
+def _manifold(verts: np.ndarray, tris: np.ndarray) -> manifold3d.Manifold:
     import manifold3d
 
     return manifold3d.Manifold(manifold3d.Mesh64(np.ascontiguousarray(verts, dtype=np.float64),
                                                  np.ascontiguousarray(tris, dtype=np.uint64)))
 
 
-def union(parts: list["manifold3d.Manifold"]) -> "manifold3d.Manifold":
+def union(parts: list[manifold3d.Manifold]) -> manifold3d.Manifold:
     import manifold3d
 
     return manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
@@ -73,7 +73,7 @@ def _colour_classes(prisms: list[tuple[np.ndarray, np.ndarray]]) -> list[list[in
     return [np.flatnonzero(colour == c).tolist() for c in range(colour.max() + 1)]
 
 
-def _compose(prisms: list[tuple[np.ndarray, np.ndarray]], members: list[int]) -> "manifold3d.Manifold":
+def _compose(prisms: list[tuple[np.ndarray, np.ndarray]], members: list[int]) -> manifold3d.Manifold:
     """One manifold from disjoint prisms, built as a single mesh (no boolean needed)."""
     verts = np.concatenate([prisms[i][0] for i in members])
     offsets = np.cumsum([0] + [len(prisms[i][0]) for i in members[:-1]])
@@ -81,10 +81,10 @@ def _compose(prisms: list[tuple[np.ndarray, np.ndarray]], members: list[int]) ->
     return _manifold(verts, tris)
 
 
-_SHEETS: "weakref.WeakKeyDictionary[FoldedRebo, manifold3d.Manifold]" = weakref.WeakKeyDictionary()
+_SHEETS: weakref.WeakKeyDictionary[FoldedRebo, manifold3d.Manifold] = weakref.WeakKeyDictionary()
 
 
-def _float32_safe(solid: "manifold3d.Manifold") -> bool:
+def _float32_safe(solid: manifold3d.Manifold) -> bool:
     """Does the solid survive a float32 STL round trip as a closed, consistently wound volume?"""
     import trimesh
     from scipy.spatial import cKDTree
@@ -102,7 +102,7 @@ def _float32_safe(solid: "manifold3d.Manifold") -> bool:
 SLIVER_VOLUME = 1e-9      # bodies smaller than this share of the solid are rounding debris
 
 
-def _drop_slivers(solid: "manifold3d.Manifold") -> "manifold3d.Manifold":
+def _drop_slivers(solid: manifold3d.Manifold) -> manifold3d.Manifold:
     """Remove zero-volume shells that a union can leave where strip tips nearly meet."""
     import manifold3d
 
@@ -114,7 +114,7 @@ def _drop_slivers(solid: "manifold3d.Manifold") -> "manifold3d.Manifold":
     return manifold3d.Manifold.compose(kept) if len(kept) != len(bodies) else solid
 
 
-def sheet_solid(folded: FoldedRebo) -> "manifold3d.Manifold":
+def sheet_solid(folded: FoldedRebo) -> manifold3d.Manifold:
     """The thickened sheet of one layer as a manifold3d solid (mm), built once per layer.
 
     The fast route unions one shell per strip of faces (``sheet_pieces``).  Where
@@ -140,7 +140,7 @@ def sheet_radius(folded: FoldedRebo) -> float:
     return float(np.hypot(verts[:, 0], verts[:, 1]).max())
 
 
-def end_caps(layers: list[FoldedRebo], options: CapOptions = CapOptions()) -> "manifold3d.Manifold":
+def end_caps(layers: list[FoldedRebo], options: CapOptions = CapOptions()) -> manifold3d.Manifold:
     """A plate at each end of the spring, fused into the sheet ends."""
     import manifold3d
 
@@ -162,7 +162,7 @@ def end_caps(layers: list[FoldedRebo], options: CapOptions = CapOptions()) -> "m
     return union([bottom, top])
 
 
-def to_trimesh(solid: "manifold3d.Manifold") -> "trimesh.Trimesh":
+def to_trimesh(solid: manifold3d.Manifold) -> trimesh.Trimesh:
     """The solid as a trimesh, cleaned so that float32 files of it stay watertight (see ``cleanup``)."""
     import trimesh
 
@@ -177,7 +177,7 @@ def to_trimesh(solid: "manifold3d.Manifold") -> "trimesh.Trimesh":
 class Solid:
     """A printable solid (mm): the manifold3d object, its trimesh and its numbers."""
 
-    manifold: "manifold3d.Manifold"
+    manifold: manifold3d.Manifold
     sheet_area: float          # mm^2, the flat sheet's area (one side)
     thickness: float           # mm
     caps: bool
@@ -196,7 +196,7 @@ class Solid:
         return len(self.manifold.decompose())
 
     @cached_property
-    def mesh(self) -> "trimesh.Trimesh":
+    def mesh(self) -> trimesh.Trimesh:
         """Triangle mesh for export (mm), cleaned for float32 formats."""
         return to_trimesh(self.manifold)
 
@@ -217,5 +217,14 @@ def solidify(layers: list[FoldedRebo], caps: bool = False, cap_options: CapOptio
     return Solid(manifold=solid, sheet_area=area, thickness=t, caps=caps)
 
 
-__all__ = ["CapOptions", "Solid", "solidify", "sheet_solid", "sheet_radius", "face_prisms", "sheet_pieces", "ply_levels",
-           "end_caps"]
+__all__ = [
+    "CapOptions",
+    "Solid",
+    "end_caps",
+    "face_prisms",
+    "ply_levels",
+    "sheet_pieces",
+    "sheet_radius",
+    "sheet_solid",
+    "solidify",
+]

@@ -40,8 +40,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..pattern.layout import edge_faces
-from .mesh import FIN, TAB, FoldedRebo, face_cells
 from ..tolerances import TOL
+from .mesh import FIN, TAB, FoldedRebo, face_cells
 
 PLY_OVERLAP = 0.02        # fraction of t by which stacked plies overlap so that they fuse
 MITRE_OVERLAP = 0.005     # fraction of t by which mitred neighbours overlap, for the same reason
@@ -139,7 +139,7 @@ def face_planes(folded: FoldedRebo, thickness: float | None = None) -> list[Face
     ef = edge_faces(pat)
     fold = pat.edges_foldAngle
     planes: list[FacePlanes | None] = [None] * len(faces)
-    for m, (idx, loops) in groups.items():
+    for idx, loops in groups.values():
         a, b = loops, np.roll(loops, -1, axis=1)                      # (F, m) edge j = a -> b
         edge = _edge_lookup(folded, a, b)
         f_id = np.broadcast_to(idx[:, None], a.shape)

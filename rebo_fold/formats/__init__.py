@@ -8,9 +8,9 @@ never import this package.  Each entry names a module and a renderer
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
-
+from typing import Any
 
 # suffix -> (module, function).  Add a format by adding a line here.
 REGISTRY: dict[str, tuple[str, str]] = {

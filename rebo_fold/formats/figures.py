@@ -42,7 +42,7 @@ def parameter_figure(spec: ReboSpec | None = None, dpi: int = 110) -> bytes:
 
     # 1. one column of the flat pattern: column 1 runs from x = W to 2W
     x0, x1 = w - c - 1.5, 2 * w + f + 1.5
-    for (i, j), cls, asg in zip(pat.edges_vertices, pat.class_names(), pat.edges_assignment):
+    for (i, j), asg in zip(pat.edges_vertices, pat.edges_assignment):
         p, q = xy[i], xy[j]
         if max(p[0], q[0]) < x0 or min(p[0], q[0]) > x1:
             continue

@@ -19,7 +19,6 @@ from .. import __version__
 from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern
 from ..tolerances import TOL
 
-
 EDGE_CLASS_KEY = "edges_rebo:class"
 OLD_EDGE_CLASS_KEY = "rebo:edges_class"      # rebo_fold 0.1.0 files: read, never written
 

@@ -29,7 +29,7 @@ LAYER_COLOURS = {"outer": (214, 96, 77, 255), "inner": (67, 147, 195, 255), "sin
                  "solid": (200, 200, 200, 255)}
 
 
-def _named_meshes(obj: Any, solid: bool = False, caps: bool = False) -> list[tuple[str, "Any"]]:
+def _named_meshes(obj: Any, solid: bool = False, caps: bool = False) -> list[tuple[str, Any]]:
     """(name, trimesh) pieces of what is to be written, mm."""
     from ..fold3d.solid import Solid, solidify
 
@@ -96,7 +96,8 @@ def render_3mf(obj: Any, solid: bool = False, caps: bool = False, **_: Any) -> b
              f'<resources>{"".join(objects)}</resources><build>{"".join(items)}</build></model>')
     content_types = ('<?xml version="1.0" encoding="UTF-8"?>\n'
                      '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
-                     '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+                     '<Default Extension="rels" '
+                     'ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
                      '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
                      '</Types>')
     rels = ('<?xml version="1.0" encoding="UTF-8"?>\n'

@@ -62,7 +62,7 @@ def ascii_plot(curve: ForceStrokeCurve, width: int = 56, height: int = 12) -> st
             grid[height - 1 - row][col] = "*"
         else:
             grid[0][col] = "^"          # off the top: the solid wall
-    ucol = int(round(curve.usable_stroke / x[-1] * (width - 1)))
+    ucol = round(curve.usable_stroke / x[-1] * (width - 1))
     for r in range(height):
         if grid[r][ucol] == " ":
             grid[r][ucol] = ":"

@@ -1,4 +1,4 @@
-"""One function per command: validated values in, a ``JobResult`` (files as bytes, report, warnings) out.
+"""One function per command: validated values in, a ``JobResult`` (files, report, warnings) out.
 
 Jobs write nothing; ``rebo_fold.outputs.write_result`` puts a result on disk.
 The CLI only parses, calls a job, prints and writes; the Python API and the
@@ -40,7 +40,8 @@ _JOBS = {
     "workspace": "juggler", "trajectory": "juggler", "juggle": "juggler",
 }
 
-__all__ = sorted(_JOBS)
+__all__ = ["build", "design", "fold", "info", "juggle", "pattern", "presets", "preview", "robot", "stiffness",
+           "trajectory", "workspace"]
 
 
 def __getattr__(name: str) -> Any:

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from ..errors import SpecError
 from ..outputs import JobResult
@@ -44,9 +45,9 @@ def project_from(project_file: Path | None = None, *, preset: str | None = None,
         if count < 1:
             raise SpecError("--count", f"= {count} must be >= 1", "--count 1")
         project = project_for_design(resolve_design(preset, spec_file, changes), preset or "rebo", count)
-    machine = _changed(project.machine, {"bed": ("--bed", bed), "profile": ("--profile", profile),
-                                         "kerf": ("--kerf", kerf), "perforation": ("--perforate", cut_bridge(perforate)),
-                                         "margin": ("--margin", margin), "gap": ("--gap", gap)})
+    machine = _changed(project.machine, {
+        "bed": ("--bed", bed), "profile": ("--profile", profile), "kerf": ("--kerf", kerf),
+        "perforation": ("--perforate", cut_bridge(perforate)), "margin": ("--margin", margin), "gap": ("--gap", gap)})
     fmts = tuple(f.strip().lower() for f in formats.split(",") if f.strip()) if formats is not None else None
     output = _changed(project.output, {"tile_paper": ("--paper", paper), "tile_overlap": ("--overlap", overlap),
                                        "formats": ("--format", fmts), "zip": ("--zip", True if zip else None)})

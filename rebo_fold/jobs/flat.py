@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
 
-from ..choices import PatternFormat, Part, Profile
+from ..choices import Part, PatternFormat, Profile
 from ..formats.drawing import Drawing, DrawOptions
 from ..outputs import JobResult, OutputSet
 from ..pattern.layout import CreasePattern
@@ -44,8 +45,8 @@ def pattern(design: Design, *, part: Part = Part.BOTH, formats: Sequence[Pattern
 
     Each part's 2D drawing is built once and rendered to SVG, DXF and PNG.
     """
-    from ..formats.dxf import drawing_to_dxf
     from ..formats.drawing import build_drawing
+    from ..formats.dxf import drawing_to_dxf
     from ..formats.fold import render_fold
     from ..formats.layers import profile as get_profile
     from ..formats.png import render_png

@@ -8,8 +8,9 @@ rest and a robot that cannot be built is refused.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from ..errors import SpecError
 from ..outputs import JobResult, OutputSet

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 from enum import StrEnum
 from pathlib import Path
-from typing import Any, TypeVar, Union
+from typing import Any, TypeVar
 
 from ..errors import SpecError
 from ..pattern.double import DoubleSpec
 from ..pattern.spec import ReboSpec
 
-Design = Union[ReboSpec, DoubleSpec]
+Design = ReboSpec | DoubleSpec
 C = TypeVar("C", bound=StrEnum)
 
 # spec field -> the CLI flag that sets it

@@ -8,8 +8,9 @@ prints (units first).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 from ..choices import Ball, Plane, Separation, TrajectoryKind, WorkspaceMesh
 from ..errors import SpecError
@@ -181,7 +182,8 @@ def juggle(params: Any, *, ball: Ball = Ball.SHOT_1KG, precompression: float = 1
     import numpy as np
 
     from ..assembly import juggling_map as jm
-    from ..assembly.juggling import BALLS, Ball as BallSpec, JugglingModel, get_ball, simulate
+    from ..assembly.juggling import BALLS, JugglingModel, get_ball, simulate
+    from ..assembly.juggling import Ball as BallSpec
     from ..formats.csv import apex_csv, bounces_csv, return_map_csv
     from ..formats.strict_json import dumps, json_ready
 

@@ -8,9 +8,10 @@ them; ``OutputSet.result`` freezes them, with the report, into a
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, Generic, Mapping, Sequence, TypeVar
+from typing import Any, Generic, TypeVar
 
 from .. import __version__
 from ..units import MANIFEST_UNITS
@@ -78,7 +79,7 @@ class JobResult(Generic[V]):
         """What ``manifest.json`` says of the bundle."""
         return manifest(self.command, self.extra, self.bundle)
 
-    def with_warnings(self, *more: str) -> "JobResult[V]":
+    def with_warnings(self, *more: str) -> JobResult[V]:
         return replace(self, warnings=self.warnings + more)
 
 

@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import SpecError
+from ..tolerances import TOL
 from .geometry import side_drop
 from .rest_state import corner_frames, rest_state
 from .spec import ReboSpec
-from ..tolerances import TOL
 
 SHARED = ("n_sides", "n_layers", "layer_height")
 
@@ -145,14 +145,14 @@ class DoubleSpec:
     def parts(self) -> dict[str, ReboSpec]:
         return {"outer": self.outer, "inner": self.inner}
 
-    def replace(self, **changes: Any) -> "DoubleSpec":
+    def replace(self, **changes: Any) -> DoubleSpec:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
         return {"outer": self.outer.to_dict(), "inner": self.inner.to_dict()}
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "DoubleSpec":
+    def from_dict(cls, data: dict[str, Any]) -> DoubleSpec:
         missing = [k for k in ("outer", "inner") if k not in data]
         if missing:
             raise SpecError(missing[0], "missing table in a double-layer spec", "[outer] and [inner] tables")

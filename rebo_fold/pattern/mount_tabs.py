@@ -219,6 +219,6 @@ def tab_hinges(pat: CreasePattern) -> list[TabHinge]:
         centre = 0.5 * (p + q)
         d = (q - p) / np.linalg.norm(q - p)
         end = "bottom" if centre[2] < 0.5 * length else "top"
-        panel = int(round(math.degrees(math.atan2(centre[1], centre[0])) / (360.0 / n))) % n
+        panel = round(math.degrees(math.atan2(centre[1], centre[0])) / (360.0 / n)) % n
         out.append(TabHinge(end, panel, centre, d, float(np.linalg.norm(q - p))))
     return out

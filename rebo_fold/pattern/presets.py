@@ -9,13 +9,13 @@ and refused with the reason, rather than silently changed.
 
 from __future__ import annotations
 
-from typing import Callable, Union
+from collections.abc import Callable
 
 from ..errors import SpecError
 from .double import DoubleSpec
 from .spec import ReboSpec
 
-Design = Union[ReboSpec, DoubleSpec]
+Design = ReboSpec | DoubleSpec
 
 JUGGLER_OUTER = dict(cone_angle=45.0, base_side=20.0, tuck=5.0)
 JUGGLER_INNER = dict(cone_angle=25.0, base_side=19.0, tuck=0.0)

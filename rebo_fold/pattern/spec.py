@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 from functools import cached_property
 from typing import Any
 
@@ -35,7 +35,7 @@ LIMITS = {
 }
 
 
-class ThetaRule(str, Enum):
+class ThetaRule(StrEnum):
     """Which trapezoid angle lays out the pattern."""
 
     EXACT = "exact"   # 2 atan(tan(pi/n) cos beta): the fold is an exact isometry
@@ -69,12 +69,12 @@ class ReboSpec:
 
     # -- construction ------------------------------------------------------
     @classmethod
-    def from_paper(cls, a: float, b: float, **kwargs: Any) -> "ReboSpec":
+    def from_paper(cls, a: float, b: float, **kwargs: Any) -> ReboSpec:
         """Build from the paper's ``a_o, b_o`` under reading B (see module doc)."""
         return cls(base_side=a, tuck=b, **kwargs)
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "ReboSpec":
+    def from_dict(cls, data: dict[str, Any]) -> ReboSpec:
         names = {f.name for f in dataclasses.fields(cls)}
         aliases = {"a": "base_side", "a_o": "base_side", "b": "tuck", "b_o": "tuck",
                    "beta": "cone_angle", "dz": "layer_height", "n_r": "n_sides", "n_l": "n_layers"}
@@ -86,7 +86,7 @@ class ReboSpec:
             clean[name] = value
         return cls(**clean)
 
-    def replace(self, **changes: Any) -> "ReboSpec":
+    def replace(self, **changes: Any) -> ReboSpec:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:

@@ -29,15 +29,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from ..errors import SpecError
 from ..pattern.spec import ReboSpec
+from ..tolerances import TOL
 from .model import PAPER_LAW, StiffnessModel, predict
 from .stress import effective_area
-from ..tolerances import TOL
 
 HOOKEAN_FRACTION = 0.8
 STACK_MODULUS_MPA = 100.0
