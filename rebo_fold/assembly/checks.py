@@ -35,6 +35,13 @@ class Check:
         return asdict(self)
 
 
+
+def _axis(plate: PlateLayout, hole: Any) -> tuple[float, float]:
+    """Where the spring axis of a leg's hole is on the plate (mm)."""
+    assert hole.leg is not None, f"hole {hole.name} belongs to no leg"
+    x, y = plate.corners[hole.leg - 1]
+    return float(x), float(y)
+
 def _min_gap(shapes: list[tuple[str, Any]]) -> tuple[float, str]:
     best, names = math.inf, ""
     for (na, a), (nb, b) in combinations(shapes, 2):
@@ -54,12 +61,12 @@ def plate_checks(robot: RobotSpec, plate: PlateLayout) -> list[Check]:
     out.append(Check(f"{plate.name}.spring_inside", inside >= 0, inside, 0.0, "mm",
                      "spring footprint (fin tips) inside the plate edge", "plate.edge_margin",
                      "plate.edge_margin >= 1"))
-    axis_err = max(math.dist(h.centre, tuple(plate.corners[h.leg - 1])) for h in plate.holes_named("tendon-"))
+    axis_err = max(math.dist(h.centre, _axis(plate, h)) for h in plate.holes_named("tendon-"))
     out.append(Check(f"{plate.name}.tendon_on_axis", axis_err <= TOL.merge, axis_err, TOL.merge, "mm",
                      "distance of the tendon hole centre from the spring axis", "d"))
     if plate.name == "bottom":
         head = robot.motor.head_diameter / 2.0
-        clear = min(math.dist(h.centre, tuple(plate.corners[h.leg - 1])) - head - r_s
+        clear = min(math.dist(h.centre, _axis(plate, h)) - head - r_s
                     for h in plate.holes_named("motor-"))
         out.append(Check("bottom.motor_screws_clear_spring", clear >= 0, clear, 0.0, "mm",
                          "motor-bracket screw heads beyond the spring footprint", "motor.offset",

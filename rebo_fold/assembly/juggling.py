@@ -41,7 +41,9 @@ Calibrate them with :func:`rebo_fold.assembly.juggling_map.calibrate`.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -179,6 +181,12 @@ BOUNCE_COLUMNS = (("apex", "_mm"), ("contact_velocity", "_mm_per_s"), ("post_imp
                   ("captured", ""), ("beyond_hookean", ""))
 
 
+def _event(fn: Callable[..., Any], **flags: Any) -> None:
+    """Mark a function as a solve_ivp event (``terminal``, ``direction``: scipy reads them as attributes)."""
+    for name, value in flags.items():
+        setattr(fn, name, value)
+
+
 def _hit(model: JugglingModel, v0: float):
     """Integrate the hit from ``y = −p`` with velocity ``v0`` (m/s).  Returns
     ``(t_end, y_end, v_end, y_min)``; ``t_end`` is None if captured."""
@@ -192,16 +200,16 @@ def _hit(model: JugglingModel, v0: float):
     if model.separation is Separation.REST_LENGTH:
         def separate(_t, s):
             return s[0]
-        separate.direction = 1.0
+        _event(separate, direction=1.0)
     else:
         def separate(_t, s):
             return -k * s[0] - b * s[1]
-        separate.direction = -1.0
-    separate.terminal = True
+        _event(separate, direction=-1.0)
+    _event(separate, terminal=True)
 
     def lowest(_t, s):
         return s[1]
-    lowest.direction = 1.0
+    _event(lowest, direction=1.0)
 
     p = model.precompression * 1e-3
     t_max = 20 * 2 * math.pi * math.sqrt(m / k)
@@ -235,7 +243,7 @@ def _flight_ivp(model: JugglingModel, y0: float, v0: float, target: str):
         return s[0] + p
 
     event = apex if target == "apex" else contact
-    event.terminal, event.direction = True, -1.0
+    _event(event, terminal=True, direction=-1.0)
     t_max = 2 * (abs(v0) + math.sqrt(2 * g * max(y0 + p, 0) + v0 * v0)) / g + 1.0
     sol = solve_ivp(rhs, (0.0, t_max), (y0, v0), method="DOP853", rtol=model.rtol, atol=1e-13, events=event)
     t = float(sol.t_events[0][0])

@@ -181,7 +181,8 @@ def steady_states(balls, precompressions, base: JugglingModel | None = None) -> 
     base = base or JugglingModel()
     out = {}
     for b in balls:
-        row, guess = [], 100.0
+        row: list[FixedPoint | None] = []
+        guess = 100.0
         for p in precompressions:
             try:
                 fp = fixed_point(base.replace(ball=b, precompression=float(p)), guess=guess)

@@ -46,7 +46,7 @@ def _trimesh(vertices, faces, kind: str) -> trimesh.Trimesh:
     import trimesh
 
     m = trimesh.Trimesh(np.asarray(vertices, dtype=float), np.asarray(faces), process=False)
-    m.visual.face_colors = COLOURS[kind]
+    m.visual = trimesh.visual.ColorVisuals(m, face_colors=COLOURS[kind])
     return m
 
 
@@ -108,6 +108,8 @@ def _rod(p: np.ndarray, q: np.ndarray, radius: float, kind: str) -> trimesh.Trim
 def assembly_parts(robot: RobotSpec, patterns: dict[str, Any], plates: dict[str, PlateLayout],
                    pulley=None) -> list[Part]:
     """Every part of the robot at its rest state (mm, z up)."""
+    import trimesh
+
     length = robot.spring_length
     t = robot.plate.thickness
     parts = [Part("bottom-plate", "plate", _manifold_mesh(plate_solid(plates["bottom"], -t), "plate")),
@@ -117,14 +119,12 @@ def assembly_parts(robot: RobotSpec, patterns: dict[str, Any], plates: dict[str,
     for leg, frame in enumerate(pulley_frames(robot), 1):
         m = base.copy()
         m.apply_transform(frame)
-        m.visual.face_colors = COLOURS["pulley"]
+        m.visual = trimesh.visual.ColorVisuals(m, face_colors=COLOURS["pulley"])
         parts.append(Part(f"pulley-{leg}", "pulley", m))
     for leg, pos in enumerate(robot.leg_positions(), 1):
         top = np.array([pos[0], pos[1], length + t + 1.0])
         bottom = np.array([pos[0], pos[1], -pulley_drop(robot)])
         parts.append(Part(f"tendon-{leg}", "tendon", _rod(bottom, top, TENDON_RADIUS, "tendon")))
-    import trimesh
-
     s = robot.sensor
     disc = trimesh.creation.cylinder(radius=s.diameter / 2.0, height=s.thickness, sections=48)
     disc.apply_translation((0.0, 0.0, length + t + s.thickness / 2.0))

@@ -174,7 +174,9 @@ class TendonSpec:
 
 
 def _juggler_spring() -> DoubleSpec:
-    return preset("juggler")
+    spring = preset("juggler")
+    assert isinstance(spring, DoubleSpec)
+    return spring
 
 
 @dataclass(frozen=True)

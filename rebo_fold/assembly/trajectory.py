@@ -159,7 +159,8 @@ def feasibility(traj: Trajectory) -> Feasibility:
     dt = np.diff(traj.t)
     motor_speed = np.abs(np.diff(traj.motor_angles, axis=0)) / dt[:, None] if len(dt) else np.zeros((0, 3))
     speed = np.linalg.norm(np.diff(traj.points, axis=0), axis=1) / dt if len(dt) else np.zeros(0)
-    max_radius = (max_circle_radius(traj.params, traj.center, traj.plane) if traj.kind == "circle" else None)
+    max_radius = (max_circle_radius(traj.params, traj.center, traj.plane or "horizontal") if traj.kind == "circle"
+                  else None)
     return Feasibility(
         feasible=not bad.any(), n_samples=len(traj.t), n_unreachable=int(bad.sum()),
         first_unreachable_t=float(traj.t[np.argmax(bad)]) if bad.any() else None,
@@ -186,9 +187,9 @@ def require_feasible(traj: Trajectory, report: Feasibility | None = None) -> Fea
                f"mm needs l{leg} = {l[leg - 1]:.3f} mm, {bound} mm ({report.n_unreachable} of "
                f"{report.n_samples} samples unreachable)")
     if traj.kind == "circle" and not report.max_radius:
-        raise SpecError("center", f"[{', '.join(f'{c:g}' for c in traj.center)}] mm is outside the workspace",
+        raise SpecError("center", f"[{', '.join(f'{c:g}' for c in traj.center or ())}] mm is outside the workspace",
                         "center = [" + ", ".join(f"{c:g}" for c in workspace_center(traj.params)) + "]")
-    if traj.kind == "circle":
+    if traj.kind == "circle" and report.max_radius:
         raise SpecError("radius", message, f"radius ≤ {np.floor(report.max_radius * 1000) / 1000:g}")
     raise SpecError("waypoints", message, "waypoints inside the workspace (see `rebo workspace`)")
 

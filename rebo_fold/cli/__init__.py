@@ -24,11 +24,12 @@ class UserError(Exception):
 class _ReboGroup(TyperGroup):
     """Turns every user error into one line on stderr and exit code 2."""
 
-    def invoke(self, ctx):  # type: ignore[override]
+    def invoke(self, ctx):
         try:
-            from typer._click.exceptions import BadParameter, UsageError  # newer typer ships its own click
+            from typer._click import exceptions  # newer typer ships its own click
         except ImportError:  # pragma: no cover
-            from click.exceptions import BadParameter, UsageError
+            from click import exceptions  # type: ignore[no-redef]
+        BadParameter, UsageError = exceptions.BadParameter, exceptions.UsageError
 
         from ..outputs.write import OutputError
 

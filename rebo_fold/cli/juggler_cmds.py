@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Optional
 
 import typer
 
-from ..choices import Ball, Plane, Separation
+from ..choices import Ball, Plane, Separation, TrajectoryKind
 from ..errors import SpecError
 from . import app
 from .spec_options import ForceOpt, JsonOpt, echo_json, say
@@ -158,8 +158,8 @@ def trajectory(
     params = _params(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
     singles = {"csv": csv, "plot": plot}
     _check(singles, out, force)
-    result = jobs.trajectory(params, kind, radius=radius, plane=plane, center=parse_center(center), period=period,
-                             cycles=cycles, rate=rate, waypoints_csv=_read_text(waypoints, "--waypoints"),
+    result = jobs.trajectory(params, TrajectoryKind(kind), radius=radius, plane=plane, center=parse_center(center),
+                             period=period, cycles=cycles, rate=rate, waypoints_csv=_read_text(waypoints, "--waypoints"),
                              speed=speed, measured_csv=_read_text(measured, "--measured"), plot=plot is not None,
                              csv=csv is not None, bundle=out is not None)
     _write(result, singles, out, force)

@@ -22,7 +22,7 @@ MIN_SPACING = 1e-4                                 # mm: a tenth of a micrometre
 
 def export_spacing(vertices: np.ndarray) -> float:
     """Smallest vertex spacing (mm) that survives float32 rounding at this size."""
-    return max(MIN_SPACING, FLOAT32_MARGIN * float(np.abs(vertices).max()))
+    return max(MIN_SPACING, float(FLOAT32_MARGIN) * float(np.abs(vertices).max()))
 
 
 def _edges(f: np.ndarray) -> np.ndarray:

@@ -55,6 +55,7 @@ class FoldedDouble:
         import trimesh
 
         m = trimesh.util.concatenate([self.outer.mesh, self.inner.mesh])
+        assert isinstance(m, trimesh.Trimesh)
         m.metadata.update({"units": "mm", "part": "assembly"})
         return m
 

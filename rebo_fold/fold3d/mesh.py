@@ -16,6 +16,7 @@ and folded lengths instead of hiding it.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -33,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
 PANEL, FIN, TAB = "panel", "fin", "tab"
 
 
-def triangulate(faces: list[tuple[int, ...]]) -> tuple[np.ndarray, np.ndarray]:
+def triangulate(faces: Sequence[tuple[int, ...]]) -> tuple[np.ndarray, np.ndarray]:
     """Fan-triangulate convex faces: (T, 3) vertex indices and (T,) owning face."""
     tris, owner = [], []
     for fi, loop in enumerate(faces):

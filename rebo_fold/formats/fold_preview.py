@@ -23,7 +23,7 @@ CLASS_COLOURS = {
     "waist_short": "#67a9cf", "diagonal": "#1b7837", "fin_fold": "#762a83", "tab_hinge": "#8c510a",
     "tab_layer": "#bf812d", "tab_waist": "#dfc27d",
 }
-VIEWS = {  # name: (elevation, azimuth) in degrees
+VIEWS: dict[str, tuple[float, float] | None] = {  # name: (elevation, azimuth) in degrees
     "isometric": (25.0, -60.0),
     "side": (0.0, -90.0),
     "top": (90.0, -90.0),
@@ -35,7 +35,9 @@ VIEWS = {  # name: (elevation, azimuth) in degrees
 def _draw(ax, layers, view: str, alpha: float) -> None:
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
-    elev, azim = VIEWS[view]
+    angles = VIEWS[view]
+    assert angles is not None, f"{view} is not a 3D view"
+    elev, azim = angles
     ax.view_init(elev=elev, azim=azim)
     toward = np.array([np.cos(np.radians(azim)), np.sin(np.radians(azim)), 0.0])
     # painter's order by layer: outer last (it hides the inner) except in the cut-away
@@ -92,6 +94,7 @@ def render_png(folded: Any, views: tuple[str, ...] = tuple(VIEWS), dpi: int = 11
     import matplotlib
 
     matplotlib.use("Agg", force=False)
+    from matplotlib.artist import Artist
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -109,7 +112,8 @@ def render_png(folded: Any, views: tuple[str, ...] = tuple(VIEWS), dpi: int = 11
         _draw(ax, layers, view, alpha)
     used = sorted({CLASSES[c] for layer in layers for c in np.unique(layer.pattern.edges_class)},
                   key=CLASSES.index)
-    handles = [Patch(facecolor=LAYER_FACE.get(l.part, "#cccccc"), label=f"{l.part} layer") for l in layers]
+    handles: list[Artist] = [Patch(facecolor=LAYER_FACE.get(l.part, "#cccccc"), label=f"{l.part} layer")
+                             for l in layers]
     handles += [Line2D([], [], color=CLASS_COLOURS[c], label=c) for c in used]
     fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 7), fontsize=7, frameon=False)
     spec = layers[0].spec

@@ -144,7 +144,7 @@ def trajectory(params: Any, kind: TrajectoryKind, *, radius: float | None = None
     payload: dict[str, Any] = {"kind": str(kind), "params": params.as_dict(), "feasibility": feasible.as_dict(),
                                "tracking": tracking.as_dict() if tracking else None}
     if kind == TrajectoryKind.CIRCLE:
-        payload["circle"] = {"radius_mm": path.radius, "plane": path.plane, "center_mm": list(path.center),
+        payload["circle"] = {"radius_mm": path.radius, "plane": path.plane, "center_mm": list(path.center or ()),
                              "period_s": period, "cycles": cycles}
     report = json_ready({"units": JUGGLER_UNITS, **payload})
 

@@ -22,6 +22,7 @@ mountain/valley assignment is derived, not typed in.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -66,7 +67,7 @@ class CreasePattern:
     """FOLD-shaped crease pattern in mm; faces counter-clockwise seen from +z.
 
     Built complete in its constructor: every array is read-only, and the fold
-    angles are derived from the 3D rest state when they are not given.
+    angles are always derived from the 3D rest state (so they cannot disagree with it).
     """
 
     spec: ReboSpec
@@ -80,17 +81,14 @@ class CreasePattern:
     # Extensions (e.g. mounting tabs) append vertices with row label -1 and give
     # their rest positions here, in order: the REBO's own vertices keep theirs.
     extra_rest: np.ndarray | None = field(default=None, repr=False)
-    edges_foldAngle: np.ndarray = field(default=None, repr=False)   # type: ignore[assignment]  # (E,) deg, valley +
+    edges_foldAngle: np.ndarray = field(init=False, repr=False)     # (E,) degrees, valley positive
 
     def __post_init__(self) -> None:
         for name in ("vertices_coords", "vertices_rows", "vertices_slots", "edges_vertices", "edges_class",
                      "extra_rest"):
             object.__setattr__(self, name, frozen(getattr(self, name)))
         object.__setattr__(self, "faces_vertices", tuple(tuple(int(v) for v in f) for f in self.faces_vertices))
-        angles = self.edges_foldAngle
-        if angles is None:
-            angles = fold_angles(self, self.rest_coords())
-        object.__setattr__(self, "edges_foldAngle", frozen(angles))
+        object.__setattr__(self, "edges_foldAngle", frozen(fold_angles(self, self.rest_coords())))
 
     @cached_property
     def edges_assignment(self) -> np.ndarray:
@@ -217,7 +215,7 @@ def _faces(vid: np.ndarray) -> list[tuple[int, ...]]:
     return faces
 
 
-def face_normals(coords: np.ndarray, faces: list[tuple[int, ...]]) -> np.ndarray:
+def face_normals(coords: np.ndarray, faces: Sequence[tuple[int, ...]]) -> np.ndarray:
     """Unit normals by Newell's method (any planar polygon, CCW -> +normal)."""
     normals = np.zeros((len(faces), 3))
     for size in {len(f) for f in faces}:

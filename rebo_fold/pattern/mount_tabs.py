@@ -186,8 +186,7 @@ def add_mount_tabs(pattern: CreasePattern, count: int = 3, width: float = 10.0, 
         edges_class=np.concatenate([classes, np.asarray([e[2] for e in new_edges])]),
         faces_vertices=tuple(faces),
         extra_rest=np.vstack(extra + [np.asarray(rest_new)]),
-        edges_foldAngle=None,             # derived anew from the rest state, tabs included
-    )
+    )                                     # the fold angles are derived anew, tabs included
     return new
 
 

@@ -10,6 +10,7 @@ and refused with the reason, rather than silently changed.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from ..errors import SpecError
 from .double import DoubleSpec
@@ -17,8 +18,8 @@ from .spec import ReboSpec
 
 Design = ReboSpec | DoubleSpec
 
-JUGGLER_OUTER = dict(cone_angle=45.0, base_side=20.0, tuck=5.0)
-JUGGLER_INNER = dict(cone_angle=25.0, base_side=19.0, tuck=0.0)
+JUGGLER_OUTER: dict[str, Any] = dict(cone_angle=45.0, base_side=20.0, tuck=5.0)
+JUGGLER_INNER: dict[str, Any] = dict(cone_angle=25.0, base_side=19.0, tuck=0.0)
 SPECIMEN_ANGLES = (15, 20, 25, 30, 35, 40, 45)
 
 

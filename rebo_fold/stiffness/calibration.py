@@ -108,7 +108,7 @@ def _parse_toml(text: str) -> tuple[list[tuple[float, float]], dict[str, Any]]:
         raise SpecError("calibration", f"is not valid TOML ({exc})") from None
     geometry = dict(data.get("geometry", {}))
     # `points = ...` written after the [geometry] header lands inside that table in TOML: accept it there too
-    raw = data.get("points", geometry.pop("points", []))
+    raw = data["points"] if "points" in data else geometry.pop("points", [])
     points = []
     for p in raw:
         pair = ((p.get("beta", p.get("beta_deg")), p.get("stiffness", p.get("stiffness_N_per_m")))

@@ -163,7 +163,7 @@ def sweep(params: Mapping[str, Any], model: StiffnessModel = PAPER_LAW) -> dict[
 
 def _template(model: StiffnessModel, limits: DesignLimits) -> ReboSpec:
     ref = model.domain.reference
-    kwargs = dict(n_sides=int(ref["n_sides"]), n_layers=int(limits.n_layers or ref["n_layers"]),
+    kwargs: dict[str, Any] = dict(n_sides=int(ref["n_sides"]), n_layers=int(limits.n_layers or ref["n_layers"]),
                   layer_height=limits.layer_height or ref["layer_height"], base_side=ref["base_side"],
                   tuck=ref["tuck"], thickness=limits.thickness or ref["thickness"], theta_rule=limits.theta_rule,
                   cone_angle=model.domain.beta_range[1])
@@ -353,7 +353,8 @@ def _reachable(kinds: set[str], builder: "_Builder", lo_single: float, lo_inner:
     ends: list[Design] = []
     if "single" in kinds:
         pair = [builder.build("single", (_angle(b),), "range end") for b in (lo_single, hi)]
-        out["single"] = (pair[0].stiffness, pair[1].stiffness) if all(pair) else None
+        lo, hi_end = pair
+        out["single"] = (lo.stiffness, hi_end.stiffness) if lo and hi_end else None
         ends += [d for d in pair if d]
     if "double" in kinds:
         soft = _edge(builder, _angle(lo_inner), lo_inner, hi, outer_fixed=False)

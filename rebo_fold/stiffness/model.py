@@ -158,8 +158,11 @@ class Domain:
 class StiffnessModel(Protocol):
     """What every stiffness model provides (interface units: N/m, mm, degrees)."""
 
-    name: str
-    domain: Domain
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def domain(self) -> Domain: ...
 
     def stiffness(self, params: Mapping[str, Any]) -> np.ndarray:
         """K in N/m for broadcastable arrays of spec fields; no domain check."""
@@ -245,7 +248,8 @@ def predict(design: Any, model: StiffnessModel = PAPER_LAW) -> Prediction:
     from .combine import parallel
 
     parts = design.parts() if isinstance(design, DoubleSpec) else {"single": design}
-    values, flags = [], []
+    values: list[tuple[str, float]] = []
+    flags: list[str] = []
     for name, spec in parts.items():
         k, f = predict_single(spec, model)
         values.append((name, k))
