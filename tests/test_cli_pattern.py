@@ -70,3 +70,31 @@ def test_presets_lists_the_refused_specimen():
     res = runner.invoke(app, ["presets"])
     assert res.exit_code == 0 and "juggler" in res.output
     assert "specimen-15" in res.output and "refused" in res.output
+
+
+def test_work_beyond_the_bounds_is_refused_before_any_work(tmp_path):
+    import time
+
+    out = tmp_path / "x"
+    for args, flag in ((["pattern", "--perforate", "0.01/0.01", "--no-glue-marks"], "--perforate"),
+                       (["pattern", "--sides", "64", "--layers", "1000"], "--layers"),
+                       (["fold", "--sides", "24", "--layers", "300", "--cone-angle", "70", "--base-side", "30",
+                         "--glue-tab", "3"], "--layers"),
+                       (["preview", "--sides", "24", "--layers", "300", "--cone-angle", "70", "--base-side", "30",
+                         "--glue-tab", "3"], "--layers")):
+        t = time.perf_counter()
+        res = runner.invoke(app, [*args, "--out", str(out)])
+        assert time.perf_counter() - t < 2.0, args            # refused from the estimate, not after the work
+        assert res.exit_code == 2 and res.output.startswith(f"rebo: error: {flag}: asks for"), res.output
+        assert "--allow-large" in res.output and not out.exists()
+
+
+def test_allow_large_lifts_the_bound(tmp_path, monkeypatch):
+    from rebo_fold.jobs import bounds
+
+    monkeypatch.setattr(bounds, "PATTERN_CELLS", bounds.Bound("pattern cells", 10, "a test", "--layers"))
+    args = ["pattern", "--format", "dxf", "--out"]
+    res = runner.invoke(app, [*args, str(tmp_path / "a")])
+    assert res.exit_code == 2 and "asks for 48 pattern cells, more than the 10" in res.output
+    res = runner.invoke(app, [*args, str(tmp_path / "b"), "--allow-large"])
+    assert res.exit_code == 0, res.output

@@ -10,6 +10,7 @@ import typer
 from ..choices import FoldFormat, Part, View, names
 from . import app
 from .spec_options import (
+    AllowLargeOpt,
     BaseSideOpt,
     ConeAngleOpt,
     ForceOpt,
@@ -51,7 +52,7 @@ def fold_command(
     solid: Annotated[bool, typer.Option("--solid/--no-solid", help="Also write the thickened, printable solid.")]
         = True,
     caps: Annotated[bool, typer.Option("--caps", help="Add end plates to the solids (bench tests).")] = False,
-    as_json: JsonOpt = False,
+    as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
     """Fold a design: rest-state meshes (STL/3MF/OBJ/PLY mm, GLB m +Y up), printable solids, FOLD with the
     folded frame, PNG previews, a manifest, and its measurements."""
@@ -63,7 +64,7 @@ def fold_command(
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
     result = jobs.fold(chosen, part=part, formats=formats, solid=solid, caps=caps, preview=preview,
-                       stem=preset or "rebo", progress=say)
+                       stem=preset or "rebo", progress=say, allow_large=allow_large)
     warn(result)
     manifest = write_bundle(result, out, force)
     if as_json:
@@ -84,7 +85,7 @@ def preview_command(
     views: Annotated[str, typer.Option("--views", help="Comma list of " + ",".join(names(View)) + ".")]
         = ",".join(names(View)),
     out: OutOpt = Path("build"),
-    force: ForceOpt = False,
+    force: ForceOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
     """A quick PNG look at the folded rest state of any design (one image, both layers if double)."""
     from .. import jobs
@@ -93,7 +94,7 @@ def preview_command(
     chosen_views = choice_list(views, View, "--views")
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
-    result = jobs.preview(chosen, part=part, views=chosen_views, stem=preset or "rebo")
+    result = jobs.preview(chosen, part=part, views=chosen_views, stem=preset or "rebo", allow_large=allow_large)
     warn(result)
     manifest = write_bundle(result, out, force)
     f = result.bundle[0]

@@ -159,8 +159,9 @@ def trajectory(
     singles = {"csv": csv, "plot": plot}
     _check(singles, out, force)
     result = jobs.trajectory(params, TrajectoryKind(kind), radius=radius, plane=plane, center=parse_center(center),
-                             period=period, cycles=cycles, rate=rate, waypoints_csv=_read_text(waypoints, "--waypoints"),
-                             speed=speed, measured_csv=_read_text(measured, "--measured"), plot=plot is not None,
+                             period=period, cycles=cycles, rate=rate,
+                             waypoints_csv=_read_text(waypoints, "--waypoints"), speed=speed,
+                             measured_csv=_read_text(measured, "--measured"), plot=plot is not None,
                              csv=csv is not None, bundle=out is not None)
     _write(result, singles, out, force)
     if as_json:

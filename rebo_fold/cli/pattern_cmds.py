@@ -10,6 +10,7 @@ import typer
 from ..choices import Part, Profile
 from . import app
 from .spec_options import (
+    AllowLargeOpt,
     BaseSideOpt,
     ConeAngleOpt,
     ForceOpt,
@@ -89,6 +90,7 @@ def pattern(
     margin: Annotated[Optional[float], typer.Option("--margin", help="Blank border, mm (default 5).")] = None,
     label: Annotated[bool, typer.Option("--label/--no-label", help="Engrave a spec label.")] = True,
     glue_marks: Annotated[bool, typer.Option("--glue-marks/--no-glue-marks", help="Mark the glue area.")] = True,
+    allow_large: AllowLargeOpt = False,
 ) -> None:
     """Write crease patterns (SVG, DXF, FOLD; PNG with --preview) and a manifest."""
     from .. import jobs
@@ -102,6 +104,6 @@ def pattern(
     options = drawing_options(kerf=kerf, margin=margin, perforation=cut_bridge(perforate), label=label,
                               glue_marks=glue_marks)
     result = jobs.pattern(chosen, part=part, formats=formats, profile=profile, options=options,
-                          stem=preset or "rebo", progress=say)
+                          stem=preset or "rebo", progress=say, allow_large=allow_large)
     warn(result)
     print_files(result, out, write_bundle(result, out, force), "format", "part")

@@ -10,6 +10,7 @@ from ..choices import Part, PatternFormat, Profile
 from ..formats.drawing import Drawing, DrawOptions
 from ..outputs import JobResult, OutputSet
 from ..pattern.layout import CreasePattern
+from . import bounds
 from .inputs import Design, spec_warnings
 
 DEFAULT_FORMATS = (PatternFormat.SVG, PatternFormat.DXF, PatternFormat.FOLD)
@@ -40,10 +41,13 @@ class PatternValues:
 
 def pattern(design: Design, *, part: Part = Part.BOTH, formats: Sequence[PatternFormat] = DEFAULT_FORMATS,
             profile: Profile = Profile.LASER, options: DrawOptions | None = None, stem: str = "rebo",
-            command: str = "pattern", progress: Progress | None = None) -> JobResult[PatternValues]:
+            command: str = "pattern", progress: Progress | None = None,
+            allow_large: bool = False) -> JobResult[PatternValues]:
     """Every part of ``design`` in every format (SVG/DXF in ``profile``, FOLD, PNG preview).
 
-    Each part's 2D drawing is built once and rendered to SVG, DXF and PNG.
+    Each part's 2D drawing is built once and rendered to SVG, DXF and PNG.  Work
+    beyond ``bounds.PATTERN_CELLS`` or ``bounds.PERFORATION_DASHES`` is refused
+    unless ``allow_large``.
     """
     from ..formats.drawing import build_drawing
     from ..formats.dxf import drawing_to_dxf
@@ -56,6 +60,10 @@ def pattern(design: Design, *, part: Part = Part.BOTH, formats: Sequence[Pattern
 
     specs = design_parts(design, part)
     formats = [PatternFormat(f) for f in dict.fromkeys(formats)]
+    bounds.PATTERN_CELLS.check(sum(bounds.cells(s) for s in specs.values()), allow_large)
+    if formats != [PatternFormat.FOLD] and options is not None:
+        bounds.PERFORATION_DASHES.check(sum(bounds.perforation_dashes(s, options.perforation)
+                                            for s in specs.values()), allow_large, "--perforate 2/1")
     prof = get_profile(profile)
     if progress:
         progress(f"rendering {len(specs)} part(s) as {','.join(formats)}")

@@ -8,6 +8,7 @@ from typing import Any
 
 from ..choices import FoldFormat, Part, View
 from ..outputs import JobResult, OutputSet
+from . import bounds
 from .inputs import Design, spec_warnings
 
 FRAME_NOTE = "z = tube axis from the first layer boundary (z = 0); printed side outside"
@@ -36,7 +37,8 @@ def _item(folded: Any, name: str) -> Any:
 
 def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat] = tuple(FoldFormat),
          solid: bool = True, caps: bool = False, preview: bool = True, stem: str = "rebo",
-         command: str = "fold", progress: Callable[[str], None] | None = None) -> JobResult[FoldValues]:
+         command: str = "fold", progress: Callable[[str], None] | None = None,
+         allow_large: bool = False) -> JobResult[FoldValues]:
     """Every file of ``rebo fold`` and the measurements of each item.
 
     Per item: the rest-state mesh in each mesh format (``STEM-ITEM.EXT``), the
@@ -55,6 +57,7 @@ def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat
         raise SpecError("--caps", "needs the solid", "drop --no-solid")
     formats = [FoldFormat(f) for f in dict.fromkeys(formats)]
     items = _item_names(design, part)
+    bounds.FOLD_CELLS.check(bounds.cells(design), allow_large)
     if progress:
         progress(f"folding and rendering {','.join(formats)}{' + solids' if solid else ''}"
                  f"{' + previews' if preview else ''}")
@@ -87,7 +90,7 @@ def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat
 
 
 def preview(design: Design, *, part: Part = Part.BOTH, views: Sequence[View] = tuple(View),
-            stem: str = "rebo") -> JobResult[Any]:
+            stem: str = "rebo", allow_large: bool = False) -> JobResult[Any]:
     """One PNG of the folded rest state in the named views (both layers of a double design, or one)."""
     from ..fold3d import fold as fold_design
     from ..formats import render
@@ -95,6 +98,7 @@ def preview(design: Design, *, part: Part = Part.BOTH, views: Sequence[View] = t
 
     chosen = [View(v).value for v in dict.fromkeys(views)]
     wanted = design_parts(design, part)
+    bounds.FOLD_CELLS.check(bounds.cells(design), allow_large)
     folded = fold_design(design)
     if isinstance(design, DoubleSpec) and len(wanted) == 1:
         name = next(iter(wanted))

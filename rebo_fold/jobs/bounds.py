@@ -1,0 +1,59 @@
+"""Work bounds: estimate a job's work before doing it, and refuse what would not finish on a laptop.
+
+Each bound says what it counts, the limit, about how long the limit takes on a
+2-core machine (benchmarks/), and which flag lowers the count.  ``allow_large``
+(``--allow-large`` on the CLI; never on the server) lifts every bound.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..errors import SpecError
+
+
+class WorkTooLarge(SpecError):
+    """A request whose estimated work is beyond its bound."""
+
+
+@dataclass(frozen=True)
+class Bound:
+    what: str            # what is counted, e.g. "pattern cells (sides x layers, all parts)"
+    limit: int
+    cost: str            # what the limit costs, e.g. "about 8 s and 35 MB"
+    flag: str            # the flag to change
+
+    def check(self, count: float, allow_large: bool = False, example: str | None = None) -> None:
+        if allow_large or count <= self.limit:
+            return
+        raise WorkTooLarge(self.flag, f"asks for {count:,.0f} {self.what}, more than the {self.limit:,} this "
+                           f"command does ({self.cost} at the limit); lower {self.flag}, or pass --allow-large "
+                           "to run it anyway", example)
+
+
+# pattern cells: one grid cell is one face of a half-layer column; 24 x 200 (4800) takes about 2 s
+PATTERN_CELLS = Bound("pattern cells (sides x layers, summed over the parts)", 20000, "about 10 s and 35 MB",
+                      "--layers")
+PERFORATION_DASHES = Bound("perforation dashes", 300000, "about 10 s", "--perforate")
+# folded meshes and solids: 24 x 200 takes about 8 s
+FOLD_CELLS = Bound("folded cells (sides x layers, summed over the parts)", 5000, "about 10 s", "--layers")
+
+
+def cells(design) -> int:
+    """Grid cells of every layer of a design (``n_sides x n_layers`` each)."""
+    specs = design.parts().values() if hasattr(design, "parts") else [design]
+    return sum(s.n_sides * s.n_layers for s in specs)
+
+
+def perforation_dashes(design, perforation: tuple[float, float] | None) -> float:
+    """An upper estimate of the dashes a perforated score set makes (every crease length / period)."""
+    if perforation is None:
+        return 0.0
+    cut, bridge = perforation
+    total = 0.0
+    for s in (design.parts().values() if hasattr(design, "parts") else [design]):
+        g = s.geometry
+        # per cell at most: two horizontal creases of a column width and two slanted ones of about l1
+        per_cell = 2.0 * g.column_width + 4.0 * g.l1
+        total += s.n_sides * s.n_layers * 2 * per_cell / (cut + bridge) + s.n_sides * s.n_layers * 4
+    return total
