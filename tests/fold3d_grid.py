@@ -20,7 +20,7 @@ def lowest_beta(n: int, base_side: float = 20.0, dz: float = 10.0, thickness: fl
 def make(n: int, beta: float, tuck: float, *, layers: int = 2, thickness: float = 0.2,
          theta_rule: str = "exact", base_side: float = 20.0) -> ReboSpec:
     probe = ReboSpec(n_sides=n, cone_angle=beta, tuck=tuck, base_side=base_side, n_layers=layers,
-                     thickness=thickness, glue_tab=0.1, theta_rule=theta_rule)
+                     thickness=thickness, glue_tab=1.0, theta_rule=theta_rule)
     return probe.replace(glue_tab=min(4.0, 0.9 * probe.geometry.glue_tab_limit))
 
 

@@ -17,6 +17,26 @@ from .. import __version__
 from ..errors import SpecError
 
 
+def _flags_show_no_type() -> None:
+    """Typer's help lists a plain switch as ``--force <bool>``, as if it took a value; show no type
+    for switches (options that take no value).  Only the help text changes."""
+    option = getattr(typer.core, "TyperOption", None)
+    original = getattr(option, "display_type_rich", None)
+    if option is None or original is None or getattr(original, "_rebo", False):
+        return
+
+    def display_type_rich(self, ctx):  # type: ignore[no-untyped-def]
+        if getattr(self, "is_flag", False) and self.metavar is None:
+            return None
+        return original(self, ctx)
+
+    display_type_rich._rebo = True  # type: ignore[attr-defined]
+    option.display_type_rich = display_type_rich
+
+
+_flags_show_no_type()
+
+
 class UserError(Exception):
     """Bad input found by the CLI itself (paths, formats, conflicting flags)."""
 

@@ -21,18 +21,24 @@ from functools import cached_property
 from typing import Any
 
 from ..errors import SpecError
+from ..validate import number, whole
 from . import geometry as g
 
 BUCKLING_WARN_DEG = 45.0   # the paper: above 45 degrees the REBO may buckle irreversibly
 
-# Sizes beyond these are refused as typos rather than designs (mm unless stated).
+# The range of every number of a spec (mm, degrees).  Beyond these a value is a typo,
+# not a design: no cutter or printer makes it, or the fold degenerates.
+WHOLE_LIMITS = {"n_sides": (3, 64), "n_layers": (1, 1000)}
 LIMITS = {
-    "n_sides": (3, 64),
-    "n_layers": (1, 1000),
     "layer_height": (0.5, 500.0),
+    "cone_angle": (1.0, 89.0),
     "base_side": (1.0, 2000.0),
+    "tuck": (0.0, 2000.0),
     "thickness": (0.01, 5.0),
+    "glue_tab": (1.0, 2000.0),       # narrower than 1 mm holds no tape
 }
+UNITS = {"cone_angle": "deg"}
+MIN_FEATURE = 0.1                    # mm: the finest width a laser or a knife can cut (a nonzero tuck)
 
 
 class ThetaRule(StrEnum):
@@ -96,35 +102,21 @@ class ReboSpec:
 
     # -- validation --------------------------------------------------------
     def __post_init__(self) -> None:
-        for name in ("n_sides", "n_layers"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
-                raise SpecError(name, f"must be a whole number, got {value!r}", f"{name} = 6")
-            object.__setattr__(self, name, int(value))
-        for f in dataclasses.fields(self):
-            if f.name in ("n_sides", "n_layers", "theta_rule"):
-                continue
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise SpecError(f.name, f"must be a number, got {value!r}", f"{f.name} = {f.default}")
-            if not math.isfinite(value):
-                raise SpecError(f.name, f"must be finite, got {value}", f"{f.name} = {f.default}")
-            object.__setattr__(self, f.name, float(value))
+        for name, (lo, hi) in WHOLE_LIMITS.items():
+            default = next(f.default for f in dataclasses.fields(self) if f.name == name)
+            object.__setattr__(self, name, whole(getattr(self, name), name, lo, hi, example=default))
+        for name, (lo, hi) in LIMITS.items():
+            default = next(f.default for f in dataclasses.fields(self) if f.name == name)
+            value = number(getattr(self, name), name, lo, hi, unit=UNITS.get(name, "mm"), example=default)
+            object.__setattr__(self, name, value)
         try:
             object.__setattr__(self, "theta_rule", ThetaRule(self.theta_rule))
         except ValueError:
             raise SpecError("theta_rule", f"must be 'exact' or 'paper', got {self.theta_rule!r}",
                             "theta_rule = exact") from None
-        for name, (lo, hi) in LIMITS.items():
-            value = getattr(self, name)
-            if not lo <= value <= hi:
-                raise SpecError(name, f"= {_fmt(value)} is outside [{lo}, {hi}]",
-                                f"{name} = {_fmt(min(max(value, lo), hi))}")
-        if not 0.0 < self.cone_angle < 90.0:
-            raise SpecError("cone_angle", f"= {_fmt(self.cone_angle)} deg must lie strictly between 0 and 90",
-                            "cone_angle = 45")
-        if self.tuck < 0.0:
-            raise SpecError("tuck", f"= {_fmt(self.tuck)} mm must be >= 0", "tuck = 0")
+        if 0.0 < self.tuck < MIN_FEATURE:
+            raise SpecError("tuck", f"= {_fmt(self.tuck)} mm is narrower than the finest cut ({MIN_FEATURE:g} mm)",
+                            f"tuck = 0 or tuck >= {MIN_FEATURE:g}")
         if self.tuck > self.base_side:
             # Fins lie in their face's plane outside the corner, so they never overlap at rest
             # (fold3d's self-contact test checks it up to this bound); beyond it the spring is
@@ -134,10 +126,14 @@ class ReboSpec:
                             f"tuck <= {_fmt(self.base_side)}")
         self._check_folds()
         geo = self.geometry
-        if not 0.0 < self.glue_tab <= geo.glue_tab_limit:
-            raise SpecError("glue_tab", f"= {_fmt(self.glue_tab)} mm must be in (0, {_fmt(geo.glue_tab_limit)}] "
-                            "so that no diagonal crease crosses the tab",
-                            f"glue_tab = {_fmt(min(6.0, geo.glue_tab_limit))}")
+        lo, limit = LIMITS["glue_tab"][0], geo.glue_tab_limit
+        if limit < lo:
+            raise SpecError("glue_tab", f"has no room: a tab that crosses no diagonal crease can be at most "
+                            f"{_fmt(limit)} mm wide, under the {_fmt(lo)} mm that holds tape",
+                            f"base_side >= {_fmt(self.base_side + lo - limit)}")
+        if self.glue_tab > limit:
+            raise SpecError("glue_tab", f"= {_fmt(self.glue_tab)} mm must be in [{_fmt(lo)}, {_fmt(limit)}] "
+                            "so that no diagonal crease crosses the tab", f"glue_tab = {_fmt(min(6.0, limit))}")
 
     @property
     def min_small_side(self) -> float:

@@ -35,7 +35,7 @@ import numpy as np
 from ..errors import SpecError
 from ..pattern.double import DoubleSpec, clearance, required_clearance
 from ..pattern.geometry import smallest_feasible_beta
-from ..pattern.spec import BUCKLING_WARN_DEG, ReboSpec
+from ..pattern.spec import BUCKLING_WARN_DEG, MIN_FEATURE, ReboSpec
 from .curve import force_stroke
 from .model import PAPER_LAW, REFUSED, StiffnessModel, predict
 from ..tolerances import TOL
@@ -147,12 +147,15 @@ def sweep(params: Mapping[str, Any], model: StiffnessModel = PAPER_LAW) -> dict[
     """Score many candidate specs at once: K (N/m), foldability and domain status.
 
     ``params`` maps spec field names to broadcastable arrays (mm, deg).  A spec
-    is foldable when its smaller polygon side exceeds two sheet thicknesses.
+    is foldable when its smaller polygon side exceeds two sheet thicknesses and its
+    tuck is 0 or cuttable (``pattern.spec.MIN_FEATURE``).
     """
     beta = np.radians(np.asarray(params["cone_angle"], dtype=float))
     n = np.asarray(params["n_sides"], dtype=float)
     drop = np.asarray(params["layer_height"], dtype=float) * np.tan(np.pi / n) / np.tan(beta)
     foldable = np.asarray(params["base_side"], dtype=float) - drop > 2.0 * np.asarray(params["thickness"])
+    tuck = np.asarray(params.get("tuck", 0.0), dtype=float)
+    foldable = foldable & ((tuck == 0.0) | (tuck >= MIN_FEATURE))
     status = model.domain.classify(params)
     k = model.stiffness(params)
     usable = foldable & (status != REFUSED)
