@@ -170,3 +170,25 @@ def test_diagonals_are_drawn_at_alpha(beta):
             angles.append(math.degrees(math.atan2(abs(dy), abs(dx))))
     assert len(angles) == 2 * spec.n_sides * spec.n_layers
     assert np.allclose(angles, math.degrees(spec.geometry.alpha), atol=1e-4)
+
+
+def test_profiles_and_styles_are_read_only_values():
+    import dataclasses
+
+    laser = PROFILES["laser"]
+    with pytest.raises(TypeError):
+        PROFILES["mine"] = laser                                  # the table is a read-only mapping
+    with pytest.raises(TypeError):
+        laser.styles[Operation.CUT] = laser.styles[Operation.LABEL]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        laser.user_unit = 0.1
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        laser.styles[Operation.CUT].colour = "#000000"
+    # a variant is a new value; the original keeps its colours
+    mine = dataclasses.replace(laser, name="mine", styles={**laser.styles,
+                                                           Operation.CUT: dataclasses.replace(
+                                                               laser.styles[Operation.CUT], colour="#FF00FF")})
+    assert mine.styles[Operation.CUT].colour == "#FF00FF" and laser.styles[Operation.CUT].colour == "#FF0000"
+    assert hash(laser) == hash(dataclasses.replace(laser)) and laser == dataclasses.replace(laser)
+    with pytest.raises(TypeError, match="Operation to a Style"):
+        dataclasses.replace(laser, styles={"cut": laser.styles[Operation.CUT]})

@@ -4,12 +4,17 @@ An *operation* is what a machine or a person does with a line (cut it,
 score it as a mountain or a valley, mark the glue area, engrave a label).  A
 *profile* maps each operation to a colour, a DXF colour index (ACI), a line
 type and a stroke for one kind of target.  SVG and DXF read the same profile.
+Profiles are values: ``Style`` and ``Profile`` are frozen, a profile's styles
+and the ``PROFILES`` table are read-only mappings (``dataclasses.replace``
+makes a variant).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
+from types import MappingProxyType
+from typing import Mapping
 
 
 class Operation(str, Enum):
@@ -38,12 +43,24 @@ class Style:
 class Profile:
     name: str
     description: str
-    styles: dict[Operation, Style]
+    styles: Mapping[Operation, Style]
     border_colour: str | None = None     # simulator: the outline is a "border", not a cut
     opacity_from_angle: bool = False     # simulator: stroke-opacity = |fold angle| / 180
     merge_collinear: bool = True         # chain connected crease segments into polylines
     user_unit: float = 1.0               # mm per SVG user unit
     flat: bool = False                   # no <g> layers: every element at the top level
+
+    def __post_init__(self) -> None:
+        styles = dict(self.styles)
+        for op, style in styles.items():
+            if not isinstance(op, Operation) or not isinstance(style, Style):
+                raise TypeError(f"profile {self.name!r}: styles map an Operation to a Style, got {op!r}: {style!r}")
+        if self.user_unit <= 0:
+            raise ValueError(f"profile {self.name!r}: user_unit = {self.user_unit!r} mm must be > 0")
+        object.__setattr__(self, "styles", MappingProxyType(styles))
+
+    def __hash__(self) -> int:             # a read-only mapping is not hashable itself
+        return hash((self.name, tuple(self.styles.items()), self.user_unit, self.flat))
 
     def has(self, op: Operation) -> bool:
         return op in self.styles
@@ -51,7 +68,7 @@ class Profile:
 
 HAIR = 0.02   # laser hairline, mm
 
-PROFILES: dict[str, Profile] = {
+PROFILES: Mapping[str, Profile] = MappingProxyType({
     "laser": Profile(
         "laser",
         "laser cutter (LightBurn palette colours): red cut, blue mountain score, green valley score, "
@@ -87,7 +104,7 @@ PROFILES: dict[str, Profile] = {
             Operation.LABEL: Style("#000000", 7, "CONTINUOUS", None, 0.1),
         },
     ),
-}
+})
 
 
 def profile(name: str) -> Profile:
