@@ -23,7 +23,10 @@ def main() -> None:
     from rebo_fold.formats.robot_preview import glb_bytes, preview_png
     from rebo_fold.assembly.pulley import pulley_mesh
     from rebo_fold.assembly.robot import RobotSpec
-    from rebo_fold.formats.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+    from rebo_fold.formats.drawing import plate_drawing
+    from rebo_fold.formats.dxf import drawing_to_dxf
+    from rebo_fold.formats.layers import PROFILES
+    from rebo_fold.formats.svg import drawing_to_svg
     from rebo_fold.formats.robot_bundle import robot_outputs
 
     robot = RobotSpec()
@@ -34,7 +37,8 @@ def main() -> None:
     stages = [
         ("tabbed patterns (2 layers)", lambda: tabbed_patterns(robot)),
         ("plate layouts (2)", lambda: [plate_layout(robot, n, patterns) for n in ("bottom", "top")]),
-        ("plate SVG + DXF (2)", lambda: [(render_plate_svg(plate_drawing(p)), render_plate_dxf(plate_drawing(p)))
+        ("plate SVG + DXF (2)", lambda: [(drawing_to_svg(plate_drawing(p), PROFILES["laser"]),
+                                          drawing_to_dxf(plate_drawing(p), PROFILES["laser"]))
                                          for p in plates.values()]),
         ("consistency checks", lambda: robot_checks(robot, plates, patterns)),
         ("pulley solid (manifold3d)", lambda: pulley_mesh(robot.params.pulley_radius, robot.pulley)),

@@ -18,9 +18,9 @@ from rebo_fold.assembly.preview import assembly_parts
 from rebo_fold.formats.robot_preview import preview_png
 from rebo_fold.assembly.pulley import pulley_mesh
 from rebo_fold.assembly.robot import RobotSpec
-from rebo_fold.formats.drawing import build_drawing
-from rebo_fold.formats.plate2d import plate_drawing, render_plate_png
-from rebo_fold.formats.robot_bundle import fix_glue_mark, robot_outputs
+from rebo_fold.formats.drawing import Drawing, build_drawing, plate_drawing
+from rebo_fold.formats.png import render_png
+from rebo_fold.formats.robot_bundle import robot_outputs
 from rebo_fold.formats.writer import atomic_write
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -37,7 +37,7 @@ def spring_png(pat, dpi: int = 90) -> bytes:
     from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
 
-    drawing = fix_glue_mark(build_drawing(pat, "laser"), pat)
+    drawing = build_drawing(pat, "laser")
     colours = {"cut": "#000000", "mountain": "#d62728", "valley": "#1f5fd6", "glue": "#ff8c00"}
     scale = 7.0 / max(drawing.width, drawing.height)
     fig = Figure(figsize=(drawing.width * scale, drawing.height * scale))
@@ -55,6 +55,19 @@ def spring_png(pat, dpi: int = 90) -> bytes:
     return buf.getvalue()
 
 
+def side_by_side(drawings: list[Drawing]) -> Drawing:
+    """One picture of several drawings, left to right (each moved, never turned)."""
+    from dataclasses import replace
+
+    paths, circles, texts, x = [], [], [], 0.0
+    for d in drawings:
+        paths += [replace(p, points=p.points + (x, 0.0)) for p in d.paths]
+        circles += [replace(c, centre=(c.centre[0] + x, c.centre[1])) for c in d.circles]
+        texts += [replace(t, x=t.x + x) for t in d.texts]
+        x += d.width
+    return Drawing(x, max(d.height for d in drawings), paths, texts, "plates", "plates", circles=circles)
+
+
 def main() -> None:
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "build" / "juggler"
     robot = RobotSpec()                                  # d = 35 mm, r_p = 10 mm, the juggler preset
@@ -65,7 +78,8 @@ def main() -> None:
     plates = {n: plate_layout(robot, n, patterns) for n in ("bottom", "top")}
     pulley = pulley_mesh(robot.params.pulley_radius, robot.pulley)
     atomic_write(IMG / "robot-assembly.png", preview_png(assembly_parts(robot, patterns, plates, pulley)))
-    atomic_write(IMG / "robot-plates.png", render_plate_png([plate_drawing(p) for p in plates.values()], dpi=90))
+    atomic_write(IMG / "robot-plates.png", render_png(side_by_side([plate_drawing(p) for p in plates.values()]),
+                                                      dpi=90))
     atomic_write(IMG / "robot-spring-outer-tabs.png", spring_png(patterns["outer"]))
     atomic_write(IMG / "robot-spring-inner-tabs.png", spring_png(patterns["inner"]))
     print(f"wrote figures to {IMG}\n")

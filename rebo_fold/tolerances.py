@@ -11,6 +11,10 @@ class Tolerances:
     precision: int = 6             # decimals written to files (1e-6 mm)
     isometry: float = 1e-9         # relative edge-length error of an exact fold
     planarity: float = 1e-9        # out-of-plane distance / face size
+    collinear: float = 1e-9        # |cross| / (|a| |b|) below this: a point on a straight run
+    bulge: float = 1e-12           # |bulge| below this: a straight segment, not an arc
+    bulge_precision: int = 12      # decimals of a bulge written to files
+    flatten: float = 0.01          # mm: largest gap between an arc and the polyline drawn for it (pictures)
 
 
 TOL = Tolerances()

@@ -103,3 +103,22 @@ def test_bad_project_is_one_line_exit_2_and_writes_nothing(tmp_path, text, flags
     lines = [line for line in res.output.splitlines() if line.startswith("rebo: error:")]
     assert len(lines) == 1 and lines[0].startswith(f"rebo: error: {key}"), res.output
     assert not out.exists()
+
+
+def test_sheet_dxf_bytes_do_not_depend_on_the_hash_seed(tmp_path):
+    """ezdxf orders the CLASSES section by iterating a set; with seeds 5 and 42 the juggler's
+    sheet used to swap LAYOUT and ACDBPLACEHOLDER.  Two processes, two seeds, one set of bytes."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    digests = []
+    for seed in ("5", "42"):
+        out = tmp_path / seed
+        subprocess.run([sys.executable, "-m", "rebo_fold", "build", "--preset", "juggler", "--format", "dxf",
+                        "--out", str(out)], cwd=root, check=True, capture_output=True,
+                       env={**os.environ, "PYTHONHASHSEED": seed})
+        digests.append(digest(out / "sheets"))
+    assert digests[0] == digests[1] and len(digests[0]) >= 1

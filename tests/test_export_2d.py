@@ -9,7 +9,7 @@ import xml.etree.ElementTree as ET
 import ezdxf
 import numpy as np
 import pytest
-from shapely.geometry import LineString
+from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import unary_union
 
 from rebo_fold.formats import render
@@ -192,3 +192,115 @@ def test_profiles_and_styles_are_read_only_values():
     assert hash(laser) == hash(dataclasses.replace(laser)) and laser == dataclasses.replace(laser)
     with pytest.raises(TypeError, match="Operation to a Style"):
         dataclasses.replace(laser, styles={"cut": laser.styles[Operation.CUT]})
+
+
+# -- one drawing model: arcs, circles and fitted texts, read back from SVG and DXF ------------------
+
+def arced_drawing():
+    """A rounded slot (two half circles), a hole, an engraved ring, an open arc and a fitted text."""
+    from rebo_fold.formats.drawing import Circle, Drawing, Path2D, Text
+
+    slot = Path2D(Operation.CUT, [[20, 10], [60, 10], [60, 30], [20, 30]], closed=True, role="outline",
+                  bulges=[0, 1, 0, 1], name="slot")                   # half circles of radius 10 at both ends
+    arc = Path2D(Operation.VALLEY, [[20, 40], [40, 40]], bulges=[-math.tan(math.pi / 8), 0])   # 90 deg, clockwise
+    return Drawing(90, 50, [arc, slot], [Text(Operation.LABEL, 5, 44, 3, "fitted label", width=30)], "t", "t",
+                   circles=[Circle(Operation.CUT, (30, 20), 4, name="hole"),
+                            Circle(Operation.LABEL, (50, 20), 6, role="engrave")])
+
+
+def test_path_geometry_arcs_included():
+    from shapely.geometry import box
+
+    d = arced_drawing()
+    arc, slot = d.paths
+    exact = box(20, 10, 60, 30).union(Point(20, 20).buffer(10, quad_segs=512)).union(
+        Point(60, 20).buffer(10, quad_segs=512))
+    assert slot.area == pytest.approx(exact.area, rel=1e-5) and slot.length == pytest.approx(80 + 20 * math.pi)
+    lo, hi = slot.bounds()
+    assert np.allclose(lo, (10, 10)) and np.allclose(hi, (70, 30))             # the arcs reach past the vertices
+    pts = slot.polyline(0.001)
+    assert np.allclose(pts[0], pts[-1]) and Polygon(pts).area == pytest.approx(exact.area, rel=1e-4)
+    assert arc.length == pytest.approx(20 / math.sqrt(2) * math.pi / 2)   # chord 20, quarter circle
+    assert d.extent() == pytest.approx((0, 0, 90, 50))
+    with pytest.raises(ValueError, match="one finite bulge per vertex"):
+        type(slot)(Operation.CUT, [[0, 0], [1, 0], [1, 1]], closed=True, bulges=[0, 1])
+    with pytest.raises(ValueError):
+        slot.points[0, 0] = 5.0                                           # read-only arrays
+
+
+def test_svg_writes_true_circles_arcs_and_fitted_text():
+    from rebo_fold.formats.svg import drawing_to_svg
+
+    d = arced_drawing()
+    root = ET.fromstring(drawing_to_svg(d, PROFILES["laser"]))
+    h = float(root.get("height").removesuffix("mm"))
+    circles = {c.get("id") or c.get("r"): c for c in root.iter("{http://www.w3.org/2000/svg}circle")}
+    hole = circles["hole"]
+    assert (float(hole.get("cx")), h - float(hole.get("cy")), float(hole.get("r"))) == (30, 20, 4)
+    assert hole.get("stroke") == PROFILES["laser"].styles[Operation.CUT].colour and hole.get("fill") == "none"
+    slot = root.find(".//s:path[@id='slot']", NS).get("d")
+    assert slot.startswith("M 20 40 L 60 40 A 10 10 0 0 0 60 20 L 20 20 A 10 10 0 0 0 20 40") and slot.endswith("Z")
+    text = root.find(".//s:text", NS)
+    assert text.get("textLength") == "30" and text.get("lengthAdjust") == "spacingAndGlyphs"
+    layers = [g.get("id") for g in root.findall("s:g", NS)]
+    assert layers == ["label", "mountain", "valley", "glue", "cut"]
+    assert [el.get("id") for el in root.find("s:g[@id='cut']", NS)] == ["hole", "slot"]   # holes, then outline
+
+
+def test_dxf_writes_circles_bulged_polylines_and_fit_text():
+    from ezdxf import bbox
+    from ezdxf.enums import TextEntityAlignment
+
+    from rebo_fold.formats.dxf import drawing_to_dxf
+
+    doc = ezdxf.read(io.StringIO(drawing_to_dxf(arced_drawing(), PROFILES["laser"]).decode()))
+    assert not doc.audit().has_errors and doc.header["$INSUNITS"] == 4
+    msp = list(doc.modelspace())
+    assert [e.dxftype() for e in msp] == ["TEXT", "CIRCLE", "LWPOLYLINE", "CIRCLE", "LWPOLYLINE"]
+    text, ring, arc, hole, slot = msp
+    assert (ring.dxf.layer, ring.dxf.radius) == ("LABEL", 6) and (hole.dxf.layer, hole.dxf.radius) == ("CUT", 4)
+    assert tuple(hole.dxf.center)[:2] == (30, 20)
+    assert slot.closed and slot.dxf.layer == "CUT" and slot is msp[-1]                   # outline last
+    arcs = [e for e in slot.virtual_entities() if e.dxftype() == "ARC"]
+    assert sorted((round(a.dxf.center.x, 9), a.dxf.radius) for a in arcs) == [(20, 10), (60, 10)]
+    quarter = next(e for e in arc.virtual_entities() if e.dxftype() == "ARC")
+    assert quarter.dxf.radius == pytest.approx(10 * math.sqrt(2)) and tuple(quarter.dxf.center)[:2] == \
+        pytest.approx((30, 30))                      # clockwise going +x: it bows up, the centre below the chord
+    assert text.get_placement()[0] == TextEntityAlignment.FIT
+    box = bbox.extents([text])
+    assert box.extmin.x == pytest.approx(5) and box.extmax.x == pytest.approx(35)     # exactly its width
+
+
+def test_dxf_bytes_are_the_same_in_any_thread_and_touch_no_global_option(monkeypatch):
+    from concurrent.futures import ThreadPoolExecutor
+    from datetime import datetime
+
+    from ezdxf.tools import juliandate
+
+    from rebo_fold.assembly.plates import plate_layout
+    from rebo_fold.assembly.robot import RobotSpec
+    from rebo_fold.formats.drawing import build_drawing, plate_drawing
+    from rebo_fold.formats.dxf import drawing_to_dxf
+
+    options = type(ezdxf.options)
+    switch = options.write_fixed_meta_data_for_testing
+
+    def refuse(self, value):
+        raise AssertionError("a DXF writer flipped ezdxf's process-wide reproducibility option")
+
+    monkeypatch.setattr(options, "write_fixed_meta_data_for_testing", property(switch.fget, refuse))
+    assert not ezdxf.options.write_fixed_meta_data_for_testing
+    laser = PROFILES["laser"]
+    drawings = [build_drawing(build_pattern(s), laser) for s in SPECS] + \
+        [plate_drawing(plate_layout(RobotSpec(), "top")), arced_drawing()]
+    serial = [drawing_to_dxf(d, laser) for d in drawings]
+    assert len(set(serial)) == len(serial)
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        parallel = list(pool.map(lambda d: drawing_to_dxf(d, laser), drawings * 4))
+    assert parallel == serial * 4
+    # the header as written (ezdxf.read would stamp its own clock on $TDCREATE): fixed dates and GUIDs
+    lines = serial[-1].decode().splitlines()
+    header = {lines[i]: lines[i + 2] for i in range(len(lines) - 2) if lines[i].startswith("$")}
+    for var in ("$TDCREATE", "$TDUCREATE", "$TDUPDATE", "$TDUUPDATE"):
+        assert float(header[var]) == pytest.approx(juliandate(datetime(2000, 1, 1)))
+    assert header["$VERSIONGUID"] == header["$FINGERPRINTGUID"] == "{00000000-0000-0000-0000-000000000000}"

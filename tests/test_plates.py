@@ -18,10 +18,26 @@ from rebo_fold.assembly.checks import require, robot_checks
 from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
 from rebo_fold.assembly.robot import MotorMount, PlateSpec, RobotSpec
 from rebo_fold.errors import SpecError
-from rebo_fold.formats.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+from rebo_fold.formats.drawing import plate_drawing
+from rebo_fold.formats.dxf import drawing_to_dxf
+from rebo_fold.formats.layers import PROFILES
+from rebo_fold.formats.svg import drawing_to_svg
 from rebo_fold.pattern.mount_tabs import MountTabs, tab_hinges
 
 NS = "{http://www.w3.org/2000/svg}"
+LASER = PROFILES["laser"]
+
+
+def render_plate_dxf(drawing) -> bytes:
+    return drawing_to_dxf(drawing, LASER)
+
+
+def render_plate_svg(drawing) -> bytes:
+    return drawing_to_svg(drawing, LASER)
+
+
+def origin_of(drawing) -> np.ndarray:
+    return np.asarray(drawing.metadata["plate_centre_mm"])
 ROBOTS = [RobotSpec(), RobotSpec().replace(params=RobotSpec().params.__class__(d=45.0),
                                            plate=PlateSpec(thickness=4.0, slot_clearance=0.2))]
 
@@ -54,7 +70,7 @@ def read_dxf(data: bytes):
 def test_dxf_holes_and_slots_match_the_springs(robot, name):
     layout = plate_layout(robot, name)
     drawing = plate_drawing(layout)
-    origin = np.asarray(drawing.origin)
+    origin = origin_of(drawing)
     doc, ents = read_dxf(render_plate_dxf(drawing))
     legs = robot.leg_positions() + origin
     circles = [e for e in ents if e.dxftype() == "CIRCLE" and e.dxf.layer == "CUT"]
@@ -80,7 +96,7 @@ def test_dxf_holes_and_slots_match_the_springs(robot, name):
         assert length - robot.tabs.width == pytest.approx(robot.plate.slot_clearance)
     # plate-specific features
     motor = [c for c, r in zip(centres, radii) if r == pytest.approx(robot.motor.hole_diameter / 2)]
-    engraved = [e for e in ents if e.dxftype() == "CIRCLE" and e.dxf.layer == "ENGRAVE"]
+    engraved = [e for e in ents if e.dxftype() == "CIRCLE" and e.dxf.layer == "LABEL"]
     if name == "bottom":
         assert len(motor) == 3 * robot.motor.holes and not engraved
         r_s = robot.spring_outer_radius
@@ -98,7 +114,7 @@ def test_dxf_outline_is_three_true_arcs_round_the_springs_and_cut_last(name):
     robot = RobotSpec()
     layout = plate_layout(robot, name)
     drawing = plate_drawing(layout)
-    origin = np.asarray(drawing.origin)
+    origin = origin_of(drawing)
     _, ents = read_dxf(render_plate_dxf(drawing))
     outline = ents[-1]
     assert outline.dxftype() == "LWPOLYLINE" and outline.closed and outline.dxf.layer == "CUT"
@@ -117,7 +133,7 @@ def test_dxf_outline_is_three_true_arcs_round_the_springs_and_cut_last(name):
         assert flat.contains(Point(p).buffer(robot.spring_outer_radius))
     # cut order: engraving, inner cuts, outline last
     layers = [e.dxf.layer for e in ents]
-    assert layers.index("CUT") > max(i for i, lay in enumerate(layers) if lay == "ENGRAVE")
+    assert layers.index("CUT") > max(i for i, lay in enumerate(layers) if lay == "LABEL")
 
 
 def svg_arc_centre(p, q, r, large, sweep):
@@ -140,7 +156,7 @@ def test_svg_true_size_circles_and_arc_outline(name):
     to_svg = lambda p: np.array([p[0], h - p[1]])            # noqa: E731
     circles = root.findall(f".//{NS}circle")
     centres = {c.get("id"): np.array([float(c.get("cx")), float(c.get("cy"))]) for c in circles}
-    for i, p in enumerate(robot.leg_positions() + drawing.origin, 1):
+    for i, p in enumerate(robot.leg_positions() + origin_of(drawing), 1):
         np.testing.assert_allclose(centres[f"tendon-{i}"], to_svg(p), atol=1e-6)
     for c in circles:
         assert c.get("fill") == "none" and c.get("stroke") and c.get("transform") is None
@@ -152,7 +168,7 @@ def test_svg_true_size_circles_and_arc_outline(name):
     nums = lambda s: [float(v) for v in s.split()]           # noqa: E731
     cmds = re.findall(r"([MLA])([^MLAZ]*)", d)
     cur = None
-    legs_svg = [to_svg(p) for p in robot.leg_positions() + drawing.origin]
+    legs_svg = [to_svg(p) for p in robot.leg_positions() + origin_of(drawing)]
     for cmd, args in cmds:
         v = nums(args)
         if cmd == "A":
@@ -190,6 +206,6 @@ def test_kerf_shrinks_holes_and_grows_the_outline():
     drawing = plate_drawing(layout, kerf=0.2)
     tendon = next(c for c in drawing.circles if c.name == "tendon-1")
     assert tendon.radius == pytest.approx(robot.plate.tendon_hole / 2 - 0.1)
-    outline = next(lp for lp in drawing.loops if lp.role == "outline")
-    r = np.linalg.norm(outline.points[0] - (np.asarray(drawing.origin) + layout.corners[0]))
+    outline = next(p for p in drawing.paths if p.role == "outline")
+    r = np.linalg.norm(outline.points[0] - (origin_of(drawing) + layout.corners[0]))
     assert r == pytest.approx(layout.corner_radius + 0.1)

@@ -15,10 +15,8 @@ import importlib
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
-import numpy as np
-
 from ..errors import SpecError
-from ..formats.drawing import CHAR_WIDTH, Drawing, DrawOptions
+from ..formats.drawing import Drawing, DrawOptions
 from ..formats.layers import Operation, Profile, profile as get_profile
 from .project import Machine, Material, OutputOptions, PartEntry, Project, check_name, rekey
 
@@ -46,18 +44,19 @@ class Part:
 
     @property
     def footprint(self) -> tuple[float, float, float, float]:
-        """(x0, y0, x1, y1): every line and text of the drawing, and its nominal box."""
-        return footprint(self.drawing)
+        """(x0, y0, x1, y1): every line, arc, circle and text of the drawing, and its nominal box."""
+        return self.drawing.extent()
 
     @property
     def area(self) -> float:
-        """Material in one copy (mm^2): outlines minus closed inner cuts."""
+        """Material in one copy (mm^2): outlines (arcs included) minus closed inner cuts and holes."""
+        d = self.drawing
         total = 0.0
-        for p in self.drawing.paths:
+        for p in d.paths:
             if p.op is Operation.CUT and p.closed and len(p.points) >= 3:
-                a = abs(polygon_area(p.points))
+                a = abs(p.area)
                 total += a if p.role == "outline" else -a
-        return total
+        return total - sum(c.area for c in d.circles if c.op is Operation.CUT)
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,21 +78,6 @@ class PartContext:
     profile: Profile
     options: DrawOptions
     output: OutputOptions
-
-
-def polygon_area(points: np.ndarray) -> float:
-    x, y = points[:, 0], points[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-
-
-def footprint(d: Drawing) -> tuple[float, float, float, float]:
-    pts = [np.array([[0.0, 0.0], [d.width, d.height]])] + [p.points for p in d.paths]
-    for t in d.texts:
-        pts.append(np.array([[t.x, t.y - 0.3 * t.height], [t.x + CHAR_WIDTH * t.height * len(t.text),
-                                                           t.y + t.height]]))
-    allp = np.vstack(pts)
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
 
 
 # -- kinds -----------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@ nothing random is written, so the same sheet always gives the same bytes.
 
 from __future__ import annotations
 
+import functools
 import io
 from typing import Iterable
 
@@ -47,21 +48,16 @@ def _linestyle(op: Operation):
 
 def draw_drawing(ax, drawing: Drawing, region: tuple[float, float, float, float] | None = None,
                  colours: dict[Operation, str] | None = None, width_scale: float = 1.0) -> None:
-    """Every path and text of ``drawing`` in print style (or in ``colours``, solid but for glue);
-    ``region`` skips paths and texts wholly outside it."""
+    """Every path, circle and text of ``drawing`` in print style (or in ``colours``, solid but for
+    glue); ``region`` skips what lies wholly outside it."""
     from matplotlib.collections import LineCollection
 
+    def outside(lo, hi) -> bool:
+        return region is not None and (hi[0] < region[0] or lo[0] > region[2] or hi[1] < region[1]
+                                       or lo[1] > region[3])
+
     for op in CUT_ORDER:
-        segs = []
-        for p in drawing.paths:
-            if p.op is not op:
-                continue
-            pts = np.vstack([p.points, p.points[:1]]) if p.closed else p.points
-            if region is not None:
-                lo, hi = pts.min(axis=0), pts.max(axis=0)
-                if hi[0] < region[0] or lo[0] > region[2] or hi[1] < region[1] or lo[1] > region[3]:
-                    continue
-            segs.append(pts)
+        segs = [pts for pts in drawing.polylines(op) if not outside(pts.min(axis=0), pts.max(axis=0))]
         if segs:
             style = INK.styles[op]
             colour = colours[op] if colours else style.colour
@@ -69,12 +65,23 @@ def draw_drawing(ax, drawing: Drawing, region: tuple[float, float, float, float]
             ax.add_collection(LineCollection(segs, colors=colour, linewidths=style.width * PT * width_scale,
                                              linestyles=[dash], capstyle="butt"))
     for t in drawing.texts:
-        if region is not None:
-            right = t.x + 0.6 * t.height * len(t.text)
-            if right < region[0] or t.x > region[2] or t.y + t.height < region[1] or t.y - t.height > region[3]:
-                continue
-        ax.text(t.x, t.y, t.text, fontsize=t.height * PT, clip_on=True,
+        if outside(*t.bounds()):
+            continue
+        ax.text(t.x, t.y, t.text, fontsize=_fitted_size(t.text, t.height, t.width) * PT, clip_on=True,
                 color=colours[t.op] if colours else INK.styles[t.op].colour)
+
+
+@functools.lru_cache(maxsize=4096)
+def _fitted_size(text: str, height: float, width: float | None) -> float:
+    """The text height (mm) at which ``text`` in the PDFs' font is no longer than ``width``
+    (matplotlib cannot squeeze glyphs as SVG's textLength and DXF's FIT do, so it shrinks)."""
+    if width is None:
+        return height
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextPath
+
+    natural = TextPath((0, 0), text, size=height, prop=FontProperties(family=RC["font.family"])).get_extents().width
+    return height if natural <= width else height * width / natural
 
 
 def _mm_axes(fig, box: tuple[float, float, float, float], page_w: float, page_h: float,

@@ -1,22 +1,30 @@
-"""From a crease pattern to a 2D drawing: the one model SVG, DXF and PNG render.
+"""The one 2D drawing model that SVG, DXF, PNG and PDF render: springs, plates and sheets.
 
-The drawing is in sheet millimetres with y up, the sheet's lower-left corner
-at the origin.  It holds polylines tagged with an operation (cut, mountain,
-valley, glue, label) and texts; perforation, kerf and collinear merging are
-applied here, so every format gets the same geometry.
+A ``Drawing`` is in millimetres with y up, its lower-left corner at the
+origin.  It holds paths (polylines whose segments may be arcs, written as
+DXF-style bulges, see ``arcs``), true circles and texts, each tagged with
+the operation (``layers.Operation``) a machine or a person performs on it.
+``build_drawing`` lays out a crease pattern (perforation, kerf and
+collinear merging are applied here, so every format gets the same
+geometry); ``plate_drawing`` lays out one of the juggler's plates.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import SpecError
 from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern
+from ..tolerances import TOL
+from . import arcs
 from .layers import CUT_ORDER, Operation, Profile, profile as get_profile
+
+if TYPE_CHECKING:
+    from ..assembly.plates import PlateLayout
 
 
 @dataclass(frozen=True)
@@ -35,9 +43,9 @@ class DrawOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise SpecError(name, f"= {v!r} must be a finite number >= 0 mm", f"{name} = 0")
-        if self.kerf > 1.0:
-            raise SpecError("kerf", f"= {self.kerf:g} mm is more than 1 mm; a laser kerf is about 0.1-0.3 mm",
-                            "kerf = 0.15")
+        if self.kerf > MAX_KERF:
+            raise SpecError("kerf", f"= {self.kerf:g} mm is more than {MAX_KERF:g} mm; a laser kerf is about "
+                            "0.1-0.3 mm", "kerf = 0.15")
         if self.perforation is not None:
             cut, bridge = self.perforation
             if not (math.isfinite(cut) and math.isfinite(bridge) and cut > 0 and bridge > 0):
@@ -45,22 +53,159 @@ class DrawOptions:
                                 "perforation = 2/1")
 
 
-@dataclass
+MAX_KERF = 1.0      # mm
+
+
+def _frozen_points(points: Any, name: str) -> np.ndarray:
+    arr = np.array(points, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) < 2 or not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be two or more finite (x, y) points in mm, got shape {arr.shape}")
+    arr.flags.writeable = False
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
 class Path2D:
+    """A polyline on one operation's layer.  ``bulges[i]`` bends the segment from vertex i
+    to vertex i + 1 (wrapping round when closed) into an arc, as in a DXF LWPOLYLINE; None
+    means every segment is straight.  Arrays are copied and read-only."""
+
     op: Operation
-    points: np.ndarray          # (k, 2) sheet mm
+    points: np.ndarray          # (k, 2) mm
     closed: bool = False
     fold_angle: float = 0.0     # degrees, valley positive (creases only)
     role: str = "crease"        # crease, outline, inner, glue
+    bulges: np.ndarray | None = None
+    name: str = ""              # written as the SVG element's id when given
+
+    def __post_init__(self) -> None:
+        pts = _frozen_points(self.points, "Path2D.points")
+        object.__setattr__(self, "points", pts)
+        if self.bulges is not None:
+            b = np.array(self.bulges, dtype=float).reshape(-1)
+            if len(b) != len(pts) or not np.isfinite(b).all():
+                raise ValueError(f"Path2D.bulges: one finite bulge per vertex ({len(pts)}), got {len(b)}")
+            if not self.closed:
+                b[-1] = 0.0                 # the last vertex starts no segment
+            if (np.abs(b) < TOL.bulge).all():
+                b = None                    # all straight: the plain polyline
+            else:
+                b.flags.writeable = False
+            object.__setattr__(self, "bulges", b)
+
+    @property
+    def is_arced(self) -> bool:
+        return self.bulges is not None
+
+    def segments(self) -> list[tuple[np.ndarray, np.ndarray, float]]:
+        """(start, end, bulge) of every segment, the closing one included when closed."""
+        n = len(self.points)
+        count = n if self.closed else n - 1
+        b = self.bulges
+        return [(self.points[i], self.points[(i + 1) % n], 0.0 if b is None else float(b[i]))
+                for i in range(count)]
+
+    def polyline(self, tolerance: float = TOL.flatten) -> np.ndarray:
+        """The path as points to draw straight lines through: arcs sampled within
+        ``tolerance`` mm, the first point repeated at the end when closed."""
+        if self.bulges is None:
+            return np.vstack([self.points, self.points[:1]]) if self.closed else self.points
+        parts = [self.points[:1]] + [arcs.sample(p, q, b, tolerance) for p, q, b in self.segments()]
+        return np.vstack(parts)
+
+    @property
+    def length(self) -> float:
+        return sum(arcs.length(p, q, b) for p, q, b in self.segments())
+
+    @property
+    def area(self) -> float:
+        """Signed area enclosed (mm^2, counter-clockwise positive); 0 for an open path."""
+        if not self.closed:
+            return 0.0
+        x, y = self.points[:, 0], self.points[:, 1]
+        shoelace = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+        if self.bulges is None:
+            return shoelace
+        return shoelace + sum(arcs.segment_area(p, q, b) for p, q, b in self.segments())
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower-left and upper-right corner of everything the path draws, arcs included."""
+        if self.bulges is None:
+            return self.points.min(axis=0), self.points.max(axis=0)
+        corners = [arcs.bounds(p, q, b) for p, q, b in self.segments()]
+        return np.min([lo for lo, _ in corners], axis=0), np.max([hi for _, hi in corners], axis=0)
 
 
-@dataclass
+@dataclass(frozen=True)
+class Circle:
+    """A true circle: DXF CIRCLE, SVG <circle>.  A hole (``role`` inner) on the cut layer,
+    a locating mark (``role`` engrave) on the label layer."""
+
+    op: Operation
+    centre: tuple[float, float]     # mm
+    radius: float                   # mm
+    role: str = "inner"
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        cx, cy = (float(v) for v in self.centre)
+        if not (math.isfinite(cx) and math.isfinite(cy) and math.isfinite(self.radius) and self.radius > 0):
+            raise ValueError(f"Circle: centre ({cx}, {cy}) and radius {self.radius!r} mm must be finite, radius > 0")
+        object.__setattr__(self, "centre", (cx, cy))
+        object.__setattr__(self, "radius", float(self.radius))
+
+    def polyline(self, tolerance: float = TOL.flatten) -> np.ndarray:
+        return arcs.circle_points(self.centre, self.radius, tolerance)
+
+    @property
+    def length(self) -> float:
+        return 2.0 * math.pi * self.radius
+
+    @property
+    def area(self) -> float:
+        return math.pi * self.radius ** 2
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        c = np.asarray(self.centre)
+        return c - self.radius, c + self.radius
+
+
+CHAR_WIDTH = 0.6        # average glyph advance / text height: the room a text is given
+DESCENT = 0.3           # below the baseline, as a share of the text height
+
+
+@dataclass(frozen=True)
 class Text:
+    """One line of text, left end of its baseline at (x, y), mm.  With ``width`` the writers
+    fit it to exactly that length (DXF TEXT with FIT alignment, SVG ``textLength``), so a
+    viewer's wider font cannot run it into its neighbour."""
+
     op: Operation
     x: float
     y: float
     height: float
     text: str
+    width: float | None = None
+
+    def __post_init__(self) -> None:
+        for key in ("x", "y", "height") + (("width",) if self.width is not None else ()):
+            v = getattr(self, key)
+            if not (isinstance(v, (int, float)) and math.isfinite(v)):
+                raise ValueError(f"Text.{key} = {v!r} must be a finite number of mm")
+        if self.height <= 0 or (self.width is not None and self.width <= 0):
+            raise ValueError(f"Text {self.text!r}: height and width must be > 0 mm")
+
+    @property
+    def advance(self) -> float:
+        """The length the text takes along its baseline (mm): its width, else the estimate."""
+        return self.width if self.width is not None else CHAR_WIDTH * self.height * len(self.text)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return (np.array([self.x, self.y - DESCENT * self.height]),
+                np.array([self.x + self.advance, self.y + self.height]))
+
+
+Item = Path2D | Circle
 
 
 @dataclass
@@ -72,11 +217,26 @@ class Drawing:
     title: str
     description: str
     metadata: dict[str, Any] = field(default_factory=dict)
+    circles: list[Circle] = field(default_factory=list)
 
-    def ordered(self) -> list[Path2D]:
-        """Paths in cut order: label, scores, glue marks, inner cuts, outline last."""
+    def ordered(self) -> list[Item]:
+        """Lines and circles in cut order: label, scores, glue marks, inner cuts, outline last."""
         rank = {op: i for i, op in enumerate(CUT_ORDER)}
-        return sorted(self.paths, key=lambda p: (rank[p.op], p.role == "outline"))
+        items: list[Item] = [*self.circles, *self.paths]
+        return sorted(items, key=lambda it: (rank[it.op], it.role == "outline"))
+
+    def polylines(self, op: Operation, tolerance: float = TOL.flatten) -> list[np.ndarray]:
+        """Every path and circle of ``op`` as points to draw straight lines through (pictures)."""
+        return [p.polyline(tolerance) for p in self.paths if p.op is op] + \
+            [c.polyline(tolerance) for c in self.circles if c.op is op]
+
+    def extent(self) -> tuple[float, float, float, float]:
+        """(x0, y0, x1, y1): the nominal box (0, 0, width, height) and everything drawn in it."""
+        boxes = [(np.zeros(2), np.array([self.width, self.height]))]
+        boxes += [it.bounds() for it in (*self.paths, *self.circles, *self.texts)]
+        lo = np.min([b[0] for b in boxes], axis=0)
+        hi = np.max([b[1] for b in boxes], axis=0)
+        return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
 
 
 def chain_edges(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
@@ -115,7 +275,7 @@ def _bends(prev: np.ndarray, points: np.ndarray, nxt: np.ndarray) -> np.ndarray:
     a, b = points - prev, nxt - points
     cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     scale = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
-    return np.abs(cross) > 1e-9 * np.maximum(scale, 1e-30)
+    return np.abs(cross) > TOL.collinear * np.maximum(scale, np.finfo(float).tiny)
 
 
 def _drop_straight(points: np.ndarray) -> np.ndarray:
@@ -155,9 +315,6 @@ def _offset_loop(points: np.ndarray, distance: float) -> np.ndarray:
     poly = Polygon(points).buffer(distance, join_style="mitre", mitre_limit=10.0)
     ring = np.asarray(poly.exterior.coords)[:-1]
     return _simplify_loop(ring)
-
-
-CHAR_WIDTH = 0.6   # average glyph advance / text height, for fitting the label
 
 
 def spec_label(pat: CreasePattern) -> str:
@@ -221,4 +378,36 @@ def build_drawing(pat: CreasePattern, profile: str | Profile = "laser",
         description=f"{pat.spec.describe()}. Units: mm (1 user unit = {prof.user_unit:g} mm). "
                     f"{PRINTED_SIDE_NOTE}. Profile: {prof.description}.",
         metadata={"spec": pat.spec.to_dict(), "profile": prof.name, "printed_side": pat.printed_side},
+    )
+
+
+def plate_drawing(layout: "PlateLayout", margin: float = 5.0, kerf: float = 0.0,
+                  engrave_text: bool = True) -> Drawing:
+    """One of the juggler's plates, seen from above, its outline's box ``margin`` mm from the
+    lower-left corner; kerf/2 applied to the cuts (holes and slots shrink, the outline grows).
+    Holes are true circles, the outline three arcs and three straight sides."""
+    DrawOptions(margin=margin, kerf=kerf)          # the same bounds as every drawing's options
+    x0, y0, x1, y1 = layout.bounds
+    shift = np.array([margin - x0, margin - y0])
+    half = kerf / 2.0
+
+    def at(p) -> tuple[float, float]:
+        q = np.asarray(p, dtype=float) + shift
+        return float(q[0]), float(q[1])
+
+    circles = [Circle(Operation.LABEL, at(h.centre), h.diameter / 2.0, "engrave", h.name) if h.engrave else
+               Circle(Operation.CUT, at(h.centre), h.diameter / 2.0 - half, "inner", h.name) for h in layout.holes]
+    paths = [Path2D(Operation.CUT, s.corners(-half) + shift, closed=True, role="inner", name=s.name)
+             for s in layout.slots]
+    pts, bulges = layout.outline_arcs(half)
+    paths.append(Path2D(Operation.CUT, pts + shift, closed=True, role="outline", bulges=bulges, name="outline"))
+    texts = [Text(Operation.LABEL, *at((t.x, t.y)), t.height, t.text) for t in layout.labels] if engrave_text else []
+    centre = at((0.0, 0.0))
+    return Drawing(
+        width=float(x1 - x0 + 2 * margin), height=float(y1 - y0 + 2 * margin), paths=paths, texts=texts,
+        circles=circles, title=f"REBO juggler {layout.part}",
+        description=(f"{layout.part}: {layout.thickness:g} mm acrylic, seen from above (+z). Units: mm. "
+                     f"Plate centre at ({centre[0]:.3f}, {centre[1]:.3f}) mm from the lower-left "
+                     f"corner. Kerf {kerf:g} mm applied to cuts. Engrave first, inner cuts next, outline last."),
+        metadata={"part": layout.part, "plate_centre_mm": list(centre), "kerf_mm": kerf},
     )

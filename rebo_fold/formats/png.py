@@ -1,4 +1,7 @@
-"""PNG preview of a crease pattern, drawn with matplotlib (no system libraries)."""
+"""PNG preview of any drawing (a crease pattern, a plate), drawn with matplotlib (no system libraries).
+
+Arcs and circles are drawn as polylines within ``TOL.flatten`` of the true
+curve; the files for machines (SVG, DXF) keep them exact."""
 
 from __future__ import annotations
 
@@ -14,8 +17,8 @@ PREVIEW_COLOURS = {Operation.CUT: "#000000", Operation.MOUNTAIN: "#d62728", Oper
 
 def render_png(pattern, profile: str = "laser", options: DrawOptions | None = None,
                dpi: int = 110, **_: Any) -> bytes:
-    """A readable picture of a crease pattern (or a ready Drawing): red mountains,
-    blue valleys, black cuts, orange glue area."""
+    """A readable picture of a crease pattern (or a ready Drawing, such as a plate's):
+    red mountains, blue valleys, black cuts, orange glue area, grey engraving."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -30,8 +33,7 @@ def render_png(pattern, profile: str = "laser", options: DrawOptions | None = No
     fig = Figure(figsize=(fig_w, fig_h))
     ax = fig.add_axes([0.0, legend_h / fig_h, 1.0, 1.0 - legend_h / fig_h])
     for op, colour in PREVIEW_COLOURS.items():
-        segs = [p.points if not p.closed else list(p.points) + [p.points[0]]
-                for p in drawing.paths if p.op is op]
+        segs = drawing.polylines(op)
         if segs:
             style = "dotted" if op is Operation.GLUE else "solid"
             ax.add_collection(LineCollection(segs, colors=colour, linewidths=0.8, linestyles=style))

@@ -1,7 +1,7 @@
 """Every file a lab needs to build the juggler, rendered in memory as one OutputSet.
 
 Springs (tabbed crease patterns: SVG, DXF, FOLD), both plates (SVG, DXF with
-true circles and arcs), the pulley (STL, 3MF), the bill of materials
+true circles and arcs, from the same drawing model and writers), the pulley (STL, 3MF), the bill of materials
 (Markdown, JSON) and the assembly preview (GLB, PNG).  Everything is derived
 from one ``RobotSpec`` and the same tabbed patterns, so slots, holes and
 tabs agree by construction; ``assembly.checks`` verifies the rest.
@@ -16,7 +16,7 @@ from typing import Any, Callable
 from ..assembly.robot import N_LEGS, RobotSpec
 from ..pattern.layout import PRINTED_SIDE_NOTE
 from . import render
-from .drawing import DrawOptions, build_drawing
+from .drawing import DrawOptions, build_drawing, plate_drawing
 from .writer import OutputSet
 
 
@@ -33,7 +33,9 @@ def robot_outputs(robot: RobotSpec, *, preview: bool = True, options: DrawOption
     from ..assembly.checks import require, robot_checks, stroke_report
     from ..assembly.plates import plate_layout, tabbed_patterns
     from ..assembly.pulley import pulley_mesh
-    from .plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+    from .dxf import drawing_to_dxf
+    from .layers import profile as get_profile
+    from .svg import drawing_to_svg
 
     patterns = tabbed_patterns(robot)
     plates = {n: plate_layout(robot, n, patterns) for n in ("bottom", "top")}
@@ -55,12 +57,13 @@ def robot_outputs(robot: RobotSpec, *, preview: bool = True, options: DrawOption
         files[part] = f"{part}.svg, {part}.dxf, {part}.fold"
 
     _progress(note, "plates")
+    laser = get_profile("laser")
     for name, plate in plates.items():
         drawing = plate_drawing(plate, kerf=robot.plate.kerf)
         meta = dict(part=plate.part, quantity=1, units="mm", profile="laser", thickness_mm=plate.thickness,
                     plate_centre_mm=drawing.metadata["plate_centre_mm"], seen_from="+z (above)")
-        out.add(f"{plate.part}.svg", render_plate_svg(drawing), format="svg", **meta)
-        out.add(f"{plate.part}.dxf", render_plate_dxf(drawing), format="dxf", **meta)
+        out.add(f"{plate.part}.svg", drawing_to_svg(drawing, laser), format="svg", **meta)
+        out.add(f"{plate.part}.dxf", drawing_to_dxf(drawing, laser), format="dxf", **meta)
         files[plate.part] = f"{plate.part}.svg, {plate.part}.dxf"
 
     _progress(note, "pulley")

@@ -1,7 +1,8 @@
 """SVG at true size: width/height in mm and a matching viewBox.
 
 Stroke-only hairlines with explicit ``stroke``/``stroke-opacity`` attributes
-on flat ``<line>``/``<path>`` elements: no CSS classes and no transforms,
+on flat ``<line>``/``<path>``/``<circle>`` elements (arcs as path ``A``
+commands, holes as true circles): no CSS classes and no transforms,
 so laser software (LightBurn, Inkscape, Glowforge) and Origami Simulator
 read the geometry as written.  Layers are Inkscape layer groups, except in
 the simulator profile, whose importer wants every element at the top level.
@@ -11,11 +12,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 import svgwrite
 
 from ..tolerances import TOL
-from .drawing import Drawing, DrawOptions, build_drawing
+from . import arcs
+from .drawing import Circle, Drawing, DrawOptions, Item, Path2D, build_drawing
 from .layers import CUT_ORDER, Operation, Profile, profile as get_profile
 
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
@@ -34,7 +35,7 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
     if not prof.flat:
         dwg.attribs["xmlns:inkscape"] = INKSCAPE_NS
 
-    def pt(p: np.ndarray) -> tuple[str, str]:
+    def pt(p) -> tuple[str, str]:
         return _num(p[0] / u), _num((h - p[1]) / u)
 
     groups: dict[Operation, Any] = {}
@@ -49,36 +50,70 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
             groups[op] = g
         return groups[op]
 
+    def add(item: Item, element) -> None:
+        if item.name:
+            element.attribs["id"] = item.name
+        target(item.op).add(element)
+
     for op in CUT_ORDER:                       # create the layers in cut order
         if prof.has(op) and not prof.flat:
             target(op)
-    for path in drawing.ordered():
-        style = prof.styles[path.op]
-        colour = style.colour
-        if path.role == "outline" and prof.border_colour:
-            colour = prof.border_colour
-        opacity = min(abs(path.fold_angle) / 180.0, 1.0) if (prof.opacity_from_angle and path.role == "crease") \
-            else 1.0
-        attrs = {"stroke": colour, "stroke_opacity": _num(opacity), "stroke_width": _num(style.width / u),
-                 "fill": "none"}
-        if style.dasharray:
-            attrs["stroke_dasharray"] = " ".join(_num(float(v) / u) for v in style.dasharray.split())
-        pts = path.points
-        if prof.flat or (len(pts) == 2 and not path.closed):
-            loop = np.vstack([pts, pts[:1]]) if path.closed else pts
-            for a, b in zip(loop[:-1], loop[1:]):
-                target(path.op).add(dwg.line(start=pt(a), end=pt(b), **attrs))
+    for item in drawing.ordered():
+        attrs = _stroke(item, prof)
+        if isinstance(item, Circle):
+            add(item, dwg.circle(center=pt(item.centre), r=_num(item.radius / u), **attrs))
+        elif prof.flat or (len(item.points) == 2 and not item.closed and not item.is_arced):
+            for p, q, b in item.segments():    # flat files: one element per segment
+                if arcs.is_straight(b):
+                    add(item, dwg.line(start=pt(p), end=pt(q), **attrs))
+                else:
+                    add(item, dwg.path(d=f"M {' '.join(pt(p))} {_arc_to(p, q, b, pt, u)}", **attrs))
         else:
-            d = "M " + " L ".join(" ".join(pt(p)) for p in pts) + (" Z" if path.closed else "")
-            target(path.op).add(dwg.path(d=d, **attrs))
+            add(item, dwg.path(d=_path_data(item, pt, u), **attrs))
     for text in drawing.texts:
         style = prof.styles[text.op]
-        x, y = pt(np.array([text.x, text.y]))
-        target(text.op).add(dwg.text(text.text, insert=(x, y), fill=style.colour, stroke="none",
-                                     font_size=_num(text.height / u), font_family="sans-serif"))
+        el = dwg.text(text.text, insert=pt((text.x, text.y)), fill=style.colour, stroke="none",
+                      font_size=_num(text.height / u), font_family="sans-serif")
+        if text.width is not None:             # squeeze or stretch to the room it was given
+            el.attribs["textLength"] = _num(text.width / u)
+            el.attribs["lengthAdjust"] = "spacingAndGlyphs"
+        target(text.op).add(el)
     for g in groups.values():
         dwg.add(g)
     return dwg.tostring().encode() + b"\n"
+
+
+def _stroke(item: Item, prof: Profile) -> dict[str, str]:
+    """Explicit stroke attributes (no CSS): colour, opacity, width, dashes in user units."""
+    u = prof.user_unit
+    style = prof.styles[item.op]
+    colour = prof.border_colour if (item.role == "outline" and prof.border_colour) else style.colour
+    crease = isinstance(item, Path2D) and item.role == "crease"
+    opacity = min(abs(item.fold_angle) / 180.0, 1.0) if (prof.opacity_from_angle and crease) else 1.0
+    attrs = {"stroke": colour, "stroke_opacity": _num(opacity), "stroke_width": _num(style.width / u),
+             "fill": "none"}
+    if style.dasharray:
+        attrs["stroke_dasharray"] = " ".join(_num(float(v) / u) for v in style.dasharray.split())
+    return attrs
+
+
+def _arc_to(p, q, bulge: float, pt, u: float) -> str:
+    r = _num(arcs.radius(p, q, bulge) / u)
+    large, sweep = arcs.svg_flags(bulge)
+    return f"A {r} {r} 0 {large} {sweep} {' '.join(pt(q))}"
+
+
+def _path_data(path: Path2D, pt, u: float) -> str:
+    """M, then L for straight segments and A for arcs; a closed path's last straight side is Z."""
+    steps = [f"M {' '.join(pt(path.points[0]))}"]
+    segments = path.segments()
+    for p, q, b in segments:
+        steps.append(f"L {' '.join(pt(q))}" if arcs.is_straight(b) else _arc_to(p, q, b, pt, u))
+    if path.closed:
+        if arcs.is_straight(segments[-1][2]):
+            steps.pop()
+        steps.append("Z")
+    return " ".join(steps)
 
 
 def render_svg(pattern, profile: str = "laser", options: DrawOptions | None = None, **_: Any) -> bytes:
