@@ -158,3 +158,40 @@ def test_perforated_scores_stay_on_their_parts():
     check_sheet(outlines, lines, w, h, margin=10, gap=3)
     dashes = [line.length for line in lines if len(line.coords) == 2]
     assert len(dashes) > 500 and max(dashes) <= 2.0 + 1e-6      # real cut dashes, none longer than the cut length
+
+
+@pytest.fixture(scope="module")
+def dense_sheet_dxfs(tmp_path_factory):
+    """Six juggler springs on 600 x 400 mm sheets: the layout whose bottom-row DXF labels used to
+    overprint each other by about 8 mm (ezdxf's, and LibreCAD's, font runs wider than 0.6 em)."""
+    project = project_from_dict({"parts": [{"preset": "juggler", "count": 6}],
+                                 "output": {"formats": ["dxf"], "jobsheet": False}})
+    b = build_bundle(project)
+    folder = tmp_path_factory.mktemp("dense")
+    b.outputs.commit(folder)
+    return b, folder
+
+
+def test_dxf_labels_never_overlap_and_stay_in_their_bands(dense_sheet_dxfs):
+    from ezdxf import bbox
+
+    b, folder = dense_sheet_dxfs
+    assert len(b.sheets) >= 1 and len(b.sheets[0].layout.on_sheet(0)) >= 6
+    for sh in b.sheets:
+        doc = ezdxf.readfile(folder / sh.files["dxf"])
+        assert not doc.audit().has_errors
+        boxes = {}
+        for t in doc.modelspace().query("TEXT"):
+            ext = bbox.extents([t])                 # measured by ezdxf with its own font metrics
+            boxes[t.dxf.text] = box(ext.extmin.x, ext.extmin.y, ext.extmax.x, ext.extmax.y)
+        placed = sh.layout.on_sheet(sh.index)
+        assert len(boxes) == len(placed) + 1        # one label per copy and the sheet's title
+        for a, c in itertools.combinations(boxes.values(), 2):
+            assert a.intersection(c).area < 1e-9
+        W, H, m = sh.layout.sheet.width, sh.layout.sheet.height, sh.layout.margin
+        for at in placed:
+            label = next(v for k, v in boxes.items() if k.startswith(at.part) and k.endswith(f" #{at.copy}"))
+            band = box(at.x, at.label_y, at.x + at.label_width, at.y).buffer(1e-6)
+            assert band.contains(label), (at, label.bounds)
+        title = next(v for k, v in boxes.items() if k.startswith("rebo | sheet"))
+        assert box(m, H - m, W - m, H).contains(title)
