@@ -6,6 +6,7 @@ import hashlib
 import json
 import zipfile
 
+import ezdxf
 import pytest
 from typer.testing import CliRunner
 
@@ -44,18 +45,42 @@ def digest(folder):
             for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
-def test_build_preset_writes_a_bundle_and_a_byte_identical_zip(tmp_path):
+def test_build_preset_juggler_is_the_whole_kit_and_a_byte_identical_zip(tmp_path):
+    """`--preset juggler --count 2` is two robots: 6 tabbed springs (outer and inner sheets) on paper,
+    2 bottom and 2 top plates on 3 mm acrylic, in one bundle, manifest and job sheet."""
     out = tmp_path / "b"
-    res = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip"])
+    args = ["build", "--preset", "juggler", "--count", "2", "--out", str(out), "--zip"]
+    res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output
     manifest = json.loads((out / "manifest.json").read_text())
+    materials = {m["name"]: m for m in manifest["materials"]}
+    assert set(materials) == {"paper", "acrylic-3mm"} and materials["acrylic-3mm"]["thickness_mm"] == 3
     formats = sorted(f["format"] for f in manifest["files"])
-    assert formats.count("svg") == formats.count("dxf") == manifest["materials"][0]["sheets"] >= 1
+    assert formats.count("svg") == formats.count("dxf") == sum(m["sheets"] for m in materials.values()) >= 2
     assert {"markdown", "zip"} <= set(formats) and "printed side" in manifest["printed_side"]
     for f in manifest["files"]:
         assert (out / f["path"]).is_file()
-    placed = [p for s in manifest["sheets"] for p in s["placements"]]
-    assert sorted({p["part"] for p in placed}) == ["juggler-inner", "juggler-outer"] and len(placed) == 6
+    placed: dict[tuple[str, str], int] = {}
+    for s in manifest["sheets"]:
+        for p in s["placements"]:
+            placed[(s["material"], p["part"])] = placed.get((s["material"], p["part"]), 0) + 1
+    assert placed == {("paper", "juggler-outer"): 6, ("paper", "juggler-inner"): 6,
+                      ("acrylic-3mm", "juggler-bottom-plate"): 2, ("acrylic-3mm", "juggler-top-plate"): 2}
+    parts = {p["name"]: p for p in manifest["parts"]}
+    assert parts["juggler-outer"]["mount_tabs"]["count"] == 3 and parts["juggler-top-plate"]["kind"] == "plate"
+    # the acrylic sheet's DXF: every plate hole a true circle, every outline three arcs
+    acrylic = next(s for s in manifest["sheets"] if s["material"] == "acrylic-3mm")
+    doc = ezdxf.readfile(out / acrylic["files"]["dxf"])
+    assert not doc.audit().has_errors
+    msp = doc.modelspace()
+    per_robot = 3 + 3 * 4 + 3 + 1                   # tendon and motor holes (bottom), tendon and wire (top)
+    assert len(msp.query("CIRCLE[layer=='CUT']")) == 2 * per_robot
+    outlines = [e for e in msp.query("LWPOLYLINE[layer=='CUT']") if e.closed and e.has_arc]
+    assert len(outlines) == 4 and all(sum(v.dxftype() == "ARC" for v in e.virtual_entities()) == 3
+                                      for e in outlines)
+    sheet = (out / "juggler-jobsheet.md").read_text()
+    assert "### acrylic-3mm (3 mm)" in sheet and "MOUNTAIN" not in sheet.split("### acrylic-3mm (3 mm)")[1] \
+        .split("Test score power")[0]
     with zipfile.ZipFile(out / "juggler.zip") as zf:
         names = zf.namelist()
         assert "juggler/manifest.json" in names and all(n.startswith("juggler/") for n in names)
@@ -63,12 +88,20 @@ def test_build_preset_writes_a_bundle_and_a_byte_identical_zip(tmp_path):
         assert zf.read("juggler/juggler-jobsheet.md") == (out / "juggler-jobsheet.md").read_bytes()
     first = digest(out)
     # a second run refuses to overwrite, then with --force writes the very same bytes
-    again = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip"])
+    again = runner.invoke(app, args)
     assert again.exit_code == 2 and "--force" in again.output
-    forced = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip",
-                                 "--force"])
+    forced = runner.invoke(app, [*args, "--force"])
     assert forced.exit_code == 0, forced.output
     assert digest(out) == first
+
+
+def test_build_preset_juggler_with_spec_flags_is_just_the_springs(tmp_path):
+    out = tmp_path / "s"
+    res = runner.invoke(app, ["build", "--preset", "juggler", "--layers", "6", "--format", "svg", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert [m["name"] for m in manifest["materials"]] == ["paper"]
+    assert sorted(p["name"] for p in manifest["parts"]) == ["juggler-inner", "juggler-outer"]
 
 
 def test_build_project_file_and_progress(tmp_path):

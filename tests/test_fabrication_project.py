@@ -61,6 +61,12 @@ def test_full_example_parses(tmp_path):
     assert soft.source.spec.thickness == 0.3 and not soft.rotate     # the material decides the thickness
 
 
+def robot(**options):
+    """A robot entry (springs on paper) in a project with paper and 3 mm acrylic."""
+    return {"materials": {"paper": {}, "acrylic": {"thickness": 3, "density": 1.19}},
+            "parts": [{"kind": "robot", "material": "paper", **options}]}
+
+
 def base(**changes):
     data = {"parts": [{"preset": "juggler"}]}
     data.update(changes)
@@ -83,7 +89,7 @@ def base(**changes):
     ({"parts": [{"preset": "juggler", "material": "steel"}]}, "parts[0].material"),
     ({"parts": [{"preset": "juggler"}, {"preset": "juggler"}]}, "parts[1].name"),
     ({"parts": []}, "parts"),
-    ({"parts": [{"kind": "plate"}]}, "parts[0].kind"),
+    ({"parts": [{"kind": "gear"}]}, "parts[0].kind"),
     ({"parts": [{"name": "x"}]}, "parts[0]"),
     ({"parts": [{"preset": "nope"}]}, "parts[0].preset"),
     ({"parts": [{"preset": "specimen-15"}]}, "parts[0].cone_angle"),
@@ -92,6 +98,23 @@ def base(**changes):
     ({"parts": [{"spec": {"thickness": 0.5}}]}, "parts[0].spec.thickness"),
     ({"parts": [{"preset": "juggler", "colour": "red"}]}, "parts[0].colour"),
     ({"parts": [{"preset": "juggler"}], "extra": 1}, "extra"),
+    (base(materials={"acrylic": {"thickness": 3, "density": 1.19, "areal_density": 3570}}), "materials.acrylic.density"),
+    (base(materials={"acrylic": {"thickness": 3, "density": -1}}), "materials.acrylic.density"),
+    (base(materials={"acrylic": {"thickness": 25}}), "materials.acrylic.thickness"),
+    (robot(), "parts[0].plate_material"),
+    (robot(plate_material="paper"), "parts[0].plate_material"),
+    (robot(plate_material="steel"), "parts[0].plate_material"),
+    (robot(plate_material="acrylic", spec={"plate": {"thickness": 4}}), "parts[0].spec.plate.thickness"),
+    (robot(plate_material="acrylic", spec={"plate": {"kerf": 0.2}}), "parts[0].spec.plate.kerf"),
+    (robot(plate_material="acrylic", spec={"params": {"dd": 40}}), "parts[0].spec.params.dd"),
+    (robot(plate_material="acrylic", spec={"params": {"d": 22}}), "parts[0].spec.params.d"),
+    (robot(plate_material="acrylic", spec={"spring": {"outer": {"cone_angle": 45, "tuck": 5, "thickness": 0.3},
+                                                      "inner": {"cone_angle": 25, "base_side": 19, "tuck": 0}}}),
+     "parts[0].spec.spring.outer.thickness"),
+    (robot(plate_material="acrylic", engrave_text="yes"), "parts[0].engrave_text"),
+    (robot(plate_material="acrylic", plates=["top"]), "parts[0].plates"),
+    ({"parts": [{"kind": "plate", "plates": ["side"]}]}, "parts[0].plates"),
+    ({"parts": [{"kind": "plate", "plates": ["top", "top"]}]}, "parts[0].plates"),
 ])
 def test_bad_values_name_their_key(data, key):
     with pytest.raises(SpecError) as err:
@@ -128,3 +151,73 @@ def test_another_module_can_contribute_parts():
     b = build_bundle(p)
     assert sorted({a.part for a in b.layouts["paper"].placements}) == ["juggler-outer", "plate"]
     assert len(b.layouts["paper"].placements) == 3
+
+
+ROBOT = """
+[machine]
+kerf = 0.1
+
+[materials.yupo]
+thickness = 0.25
+areal_density = 250
+
+[materials.acrylic-4mm]
+thickness = 4
+density = 1.19
+
+[[parts]]
+kind = "robot"
+count = 2
+material = "yupo"
+plate_material = "acrylic-4mm"
+[parts.spec.params]
+d = 40
+
+[[parts]]
+kind = "plate"
+name = "spare"
+plates = "top"
+material = "acrylic-4mm"
+
+[output]
+formats = ["svg"]
+"""
+
+
+def test_robot_and_plate_entries_expand_into_springs_and_plates_on_their_materials(tmp_path):
+    from rebo_fold.assembly.plates import plate_layout
+
+    path = tmp_path / "robot.toml"
+    path.write_text(ROBOT)
+    project = load_project(path)
+    robot_group, spare = resolve_groups(project)
+    assert robot_group.name == "juggler" and robot_group.kind == "robot"        # a robot's default name
+    parts = {p.name: p for p in robot_group.parts}
+    assert {n: (p.count, p.material) for n, p in parts.items()} == {
+        "juggler-outer": (6, "yupo"), "juggler-inner": (6, "yupo"),
+        "juggler-bottom-plate": (2, "acrylic-4mm"), "juggler-top-plate": (2, "acrylic-4mm")}
+    design = robot_group.design
+    assert design.d == 40 and design.plate.thickness == 4 and design.plate.kerf == 0.1      # from the project
+    assert {s.thickness for s in design.spring.parts().values()} == {0.25}
+    # the slots are sized for the paper the springs are cut from, the outline grown by the machine's kerf
+    layout = plate_layout(design, "bottom")
+    assert {round(s.width, 9) for s in layout.slots} == {2 * 0.25 + design.plate.slot_clearance}
+    outline = next(p for p in parts["juggler-bottom-plate"].drawing.paths if p.role == "outline")
+    assert outline.is_arced and parts["juggler-bottom-plate"].drawing.circles
+    x0, y0, x1, y1 = parts["juggler-bottom-plate"].footprint
+    assert x1 - x0 == pytest.approx(layout.bounds[2] - layout.bounds[0] + 0.1)
+    assert not parts["juggler-top-plate"].rotate            # engraved text has no angle: plates stay upright
+    assert [p.name for p in spare.parts] == ["spare-top-plate"] and spare.parts[0].count == 1
+    from rebo_fold.fabrication.bundle import build_bundle
+
+    b = build_bundle(project)
+    assert sorted(b.layouts) == ["acrylic-4mm", "yupo"]
+    assert {a.part for a in b.layouts["acrylic-4mm"].placements} == {"juggler-bottom-plate", "juggler-top-plate",
+                                                                     "spare-top-plate"}
+    text = next(d for r, d, _ in b.outputs.files if r.endswith("jobsheet.md")).decode()
+    acrylic_ops = text.split("### acrylic-4mm (4 mm)")[1].split("Test score power")[0]
+    assert "| 1 | LABEL |" in acrylic_ops and "| 2 | CUT |" in acrylic_ops and "MOUNTAIN" not in acrylic_ops
+    plate_mass = b.project.materials["acrylic-4mm"].mass_g(parts["juggler-top-plate"].area)
+    assert f"| juggler-top-plate | juggler | 2 | {x1 - x0:.1f} x {y1 - y0:.1f} | acrylic-4mm | {plate_mass:.1f} |" \
+        in text
+    assert "### juggler springs x 6" in text and "pass them through the plate slots" in text

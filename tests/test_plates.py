@@ -209,3 +209,78 @@ def test_kerf_shrinks_holes_and_grows_the_outline():
     outline = next(p for p in drawing.paths if p.role == "outline")
     r = np.linalg.norm(outline.points[0] - (origin_of(drawing) + layout.corners[0]))
     assert r == pytest.approx(layout.corner_radius + 0.1)
+
+
+# -- plates on the cutter's sheets -----------------------------------------------------------------
+
+def turned_plate_build(kerf: float = 0.2):
+    """One bottom plate without text (so it may turn) on a 170 x 160 mm sheet: it fits only turned."""
+    from rebo_fold.fabrication.bundle import build_bundle
+    from rebo_fold.fabrication.project import project_from_dict
+
+    project = project_from_dict({
+        "machine": {"bed": "170x160", "kerf": kerf},
+        "materials": {"acrylic": {"thickness": 3, "density": 1.19}},
+        "parts": [{"kind": "plate", "plates": "bottom", "engrave_text": False}],
+        "output": {"formats": ["svg", "dxf"], "jobsheet": False}})
+    return build_bundle(project)
+
+
+def test_a_turned_plate_keeps_true_circles_and_arcs_on_the_sheet():
+    kerf = 0.2
+    b = turned_plate_build(kerf)
+    robot, layout = RobotSpec(), plate_layout(RobotSpec(), "bottom")
+    (at,) = b.layouts["acrylic"].placements
+    assert at.rotated and at.part == "juggler-bottom-plate"
+    # expected positions straight from the layout: plate frame -> the part's footprint (the outline's
+    # box, grown by kerf/2) -> turned 90 degrees counter-clockwise onto the sheet at the placement
+    x0, y0, x1, y1 = np.array(layout.bounds) + np.array([-1, -1, 1, 1]) * kerf / 2
+
+    def on_sheet(p):
+        u, v = p[0] - x0, p[1] - y0
+        return np.array([at.x + (y1 - y0) - v, at.y + u])
+
+    files = {rel: data for rel, data, _ in b.outputs.files}
+    sheet = b.sheets[0]
+    _, ents = read_dxf(files[sheet.files["dxf"]])
+    circles = [e for e in ents if e.dxftype() == "CIRCLE"]
+    assert len(circles) == len(layout.holes)
+    for hole in layout.holes:
+        want = on_sheet(hole.centre)
+        (hit,) = [c for c in circles if np.linalg.norm(np.array(c.dxf.center)[:2] - want) < 1e-5]
+        assert hit.dxf.radius == pytest.approx(hole.diameter / 2 - kerf / 2, abs=1e-6) and hit.dxf.layer == "CUT"
+    outline = ents[-1]
+    assert outline.dxftype() == "LWPOLYLINE" and outline.closed
+    arcs = [e for e in outline.virtual_entities() if e.dxftype() == "ARC"]
+    assert len(arcs) == 3
+    legs = np.array([on_sheet(p) for p in robot.leg_positions()])
+    for arc in arcs:                                  # same radius, centres turned with the spring axes
+        assert arc.dxf.radius == pytest.approx(layout.corner_radius + kerf / 2, abs=1e-6)
+        assert np.linalg.norm(legs - np.array(arc.dxf.center)[:2], axis=1).min() < 1e-5
+    slots = [e for e in ents if e.dxftype() == "LWPOLYLINE" and e is not outline]
+    assert len(slots) == len(layout.slots)
+    for s in layout.slots:
+        want = on_sheet(s.centre)
+        (hit,) = [e for e in slots if np.linalg.norm(np.array(e.get_points("xy")).mean(axis=0) - want) < 1e-5]
+        assert not hit.has_arc
+    # the SVG says the same: circles and arc radii in mm
+    root = ET.fromstring(files[sheet.files["svg"]])
+    h = float(root.get("height").removesuffix("mm"))
+    svg_circles = {c.get("id"): c for c in root.iter(f"{NS}circle")}
+    tendon = svg_circles["juggler-bottom-plate-1-tendon-1"]
+    want = on_sheet(robot.leg_positions()[0])
+    assert (float(tendon.get("cx")), h - float(tendon.get("cy"))) == pytest.approx(tuple(want), abs=1e-5)
+    d = root.find(f".//{NS}path[@id='juggler-bottom-plate-1-outline']").get("d")
+    radii = {round(float(r), 4) for r in re.findall(r"A (\S+) ", d)}
+    assert radii == {round(layout.corner_radius + kerf / 2, 4)}
+
+
+def test_plate_parts_have_the_plates_area_and_mass():
+    b = turned_plate_build(kerf=0.0)
+    part = b.parts["juggler-bottom-plate"]
+    layout = plate_layout(RobotSpec(), "bottom")
+    assert part.area == pytest.approx(layout.area, rel=1e-3)       # shapely's polygonal arcs are a bit short
+    from rebo_fold.assembly.bom import plate_mass
+
+    mass = b.project.materials["acrylic"].mass_g(part.area)
+    assert mass == pytest.approx(plate_mass(layout), rel=1e-3)

@@ -149,8 +149,11 @@ def _summary(build: Build) -> dict:
                "sheets": layout.sheet_count, "parts_area_mm2": round(area, 3),
                "use_percent": round(100 * area / (layout.sheet_count * layout.sheet.width * layout.sheet.height), 2),
                "nesting": layout.strategy}
-        if mat.areal_density is not None:
-            row["parts_mass_g"] = round(area * 1e-6 * mat.areal_density, 3)
+        if mat.density is not None:
+            row["density_g_per_cm3"] = mat.density
+        if mat.grams_per_m2 is not None:
+            row["grams_per_m2"] = round(mat.grams_per_m2, 3)
+            row["parts_mass_g"] = round(mat.mass_g(area), 3)
         materials.append(row)
     sheets = []
     for s in build.sheets:
@@ -165,9 +168,11 @@ def _summary(build: Build) -> dict:
     for g in build.groups:
         for part in g.parts:
             x0, y0, x1, y1 = part.footprint
+            mass = p.materials[part.material].mass_g(part.area)
             parts.append({"name": part.name, "group": g.name, "kind": g.kind, "count": part.count,
                           "material": part.material, "footprint_mm": [round(x1 - x0, 3), round(y1 - y0, 3)],
-                          "area_mm2": round(part.area, 3), "rotate": part.rotate, **part.info})
+                          "area_mm2": round(part.area, 3), **({} if mass is None else {"mass_g": round(mass, 3)}),
+                          "rotate": part.rotate, **part.info})
     return {"project": p.name, "printed_side": PRINTED_SIDE_NOTE,
             "machine": {"bed": p.machine.bed.name, "bed_mm": [p.machine.bed.width, p.machine.bed.height],
                         "profile": p.machine.profile, "kerf_mm": p.machine.kerf,

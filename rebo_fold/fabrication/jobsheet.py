@@ -2,15 +2,16 @@
 
 Written as Markdown (readable as plain text) and as PDF pages.  Every number
 comes from the build: sheet counts and use from the nesting, line lengths
-from the sheet drawings, fold angles from the patterns' rest states,
-stiffness from ``rebo_fold.stiffness.predict`` (with its validity flags).
+from the sheet drawings (arcs and circles at their true length), masses
+from the part areas and the materials' densities, fold angles from the
+patterns' rest states, stiffness from ``rebo_fold.stiffness.predict`` (with
+its validity flags).  Operations are listed per material: paper is
+engraved, scored and cut; acrylic plates only engraved and cut.
 """
 
 from __future__ import annotations
 
 import textwrap
-
-import numpy as np
 
 from .. import __version__
 from ..errors import SpecError
@@ -30,7 +31,7 @@ CLASS_TEXT = {
     "mount_hinge": "mounting-tab hinge",
 }
 OPERATION_TEXT = {
-    Operation.LABEL: "engrave or mark lightly (part names; never through)",
+    Operation.LABEL: "engrave or mark lightly (part names, plate marks; never through)",
     Operation.MOUNTAIN: "score, from the printed side: mountain creases",
     Operation.VALLEY: "score, from the printed side: valley creases",
     Operation.GLUE: "mark only (glue area), or switch the layer off",
@@ -43,18 +44,13 @@ def _table(header: list[str], rows: list[list[str]]) -> list[str]:
         ["| " + " | ".join(r) + " |" for r in rows]
 
 
-def _polyline_length(points: np.ndarray, closed: bool) -> float:
-    pts = np.vstack([points, points[:1]]) if closed else points
-    return float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum())
-
-
-def _stiffness(group) -> str:
+def _stiffness(design) -> str:
     try:
         from ..stiffness import predict
     except ImportError:
         return "not available (no stiffness model installed)"
     try:
-        pred = predict(group.design)
+        pred = predict(design)
     except SpecError as exc:
         return f"not predicted: {exc}"
     text = f"{pred.stiffness:.0f} N/m ({pred.model}"
@@ -77,16 +73,17 @@ def _crease_rows(pat: CreasePattern) -> list[list[str]]:
     return rows
 
 
-def _folding(group) -> list[str]:
-    pats = [(p.name, p.source) for p in group.parts if isinstance(p.source, CreasePattern)]
+def _folding(title: str, count: int, parts, design, clearance: float | None) -> list[str]:
+    """Crease tables and folding order of one spring design (its parts: one per layer)."""
+    pats = [(p.name, p.source) for p in parts if isinstance(p.source, CreasePattern)]
     double = len(pats) > 1
-    lines = [f"### {group.name} x {group.count}", "",
-             f"- design: {'; '.join(p.source.spec.describe() + f' ({p.name})' for p in group.parts)}",
-             f"- predicted stiffness: {_stiffness(group)}", ""]
+    lines = [f"### {title} x {count}", "",
+             f"- design: {'; '.join(pat.spec.describe() + f' ({name})' for name, pat in pats)}",
+             f"- predicted stiffness: {_stiffness(design)}", ""]
     for name, pat in pats:
         lines += [f"Creases of {name} (fold angle at rest, deg, valley positive, seen from the printed side):", ""]
         lines += _table(["crease", "fold", "angle", "count", "length mm"], _crease_rows(pat)) + [""]
-    tabs = any(p.info.get("mount_tabs") for p in group.parts)
+    tabs = any(p.info.get("mount_tabs") for p in parts)
     steps = [
         "Lay each part printed side up. A mountain rises toward you (printed side on the outside of the fold); "
         "a valley sinks away from you.",
@@ -102,14 +99,45 @@ def _folding(group) -> list[str]:
         "hinge under face 0 and press; the printed side ends up outside.",
     ]
     if double:
-        clear = group.info.get("nesting_clearance_mm")
         steps.append("Slide the inner tube into the outer one, corners aligned and layer boundaries level"
-                     + (f" (clearance {clear:.2f} mm)." if clear is not None else "."))
+                     + (f" (clearance {clearance:.2f} mm)." if clearance is not None else "."))
     steps.append("Mount: fold the mounting tabs along their hinges and pass them through the plate slots."
                  if tabs else "Mount: this pattern has no mounting tabs (the project option mount_tabs = true "
                  "adds them); the paper secures each REBO to its plates with tabs.")
     lines += ["Folding order:", ""] + [f"{i}. {s}" for i, s in enumerate(steps, 1)] + [""]
     return lines
+
+
+def _plates(title: str, count: int, parts, materials) -> list[str]:
+    names = ", ".join(p.name for p in parts if p.info.get("kind") == "plate")
+    thick = {f"{materials[p.material].thickness:g} mm {p.material}" for p in parts if p.info.get("kind") == "plate"}
+    return [f"### {title}: plates x {count}", "",
+            f"1. Cut {names} from {', '.join(sorted(thick))}, top face up as drawn: the file engraves first "
+            "(labels, the sensor's locating ring), then cuts the holes and slots, every outline last.",
+            "2. Check a slot against a folded tab before cutting the rest; remove the protective film.", ""]
+
+
+def _group_notes(group, materials) -> list[str]:
+    if group.kind == "spring":
+        return _folding(group.name, group.count, group.parts, group.design, group.info.get("nesting_clearance_mm"))
+    if group.kind == "robot":
+        per = group.info.get("springs_per_robot", 3)
+        lines = _folding(f"{group.name} springs", per * group.count, group.parts, group.design.spring,
+                         group.info.get("nesting_clearance_mm"))
+        lines += _plates(group.name, group.count, group.parts, materials)
+        lines += [f"Assemble each robot ({group.count} in all): stand {per} springs on the bottom plate with their "
+                  "tabs through its slots, folded flat underneath; put the top plate on their upper tabs the same "
+                  "way. Motors, pulleys, tendons and the force sensor: `rebo robot` (docs/robot-build.md) writes "
+                  "them with the bill of materials.", ""]
+        return lines
+    if group.kind == "plate":
+        return _plates(group.name, group.count, group.parts, materials)
+    return [f"### {group.name} x {group.count}", "", f"- {group.kind}: see its own assembly notes.", ""]
+
+
+def _mass(material, area: float) -> str:
+    mass = material.mass_g(area)
+    return "-" if mass is None else f"{mass:.1f}"
 
 
 def jobsheet_markdown(build) -> str:
@@ -125,21 +153,24 @@ def jobsheet_markdown(build) -> str:
         mine = [s for s in build.sheets if s.material == name]
         area = sum(s.parts_area for s in mine)
         use = 100 * area / (layout.sheet_count * layout.sheet.width * layout.sheet.height)
-        mass = f"{area * 1e-6 * mat.areal_density:.1f}" if mat.areal_density is not None else "-"
         rows.append([name, f"{mat.thickness:g}", f"{layout.sheet.width:g} x {layout.sheet.height:g}",
-                     str(layout.sheet_count), f"{use:.1f} %", mass])
+                     str(layout.sheet_count), f"{use:.1f} %", _mass(mat, area)])
     lines += _table(["material", "thickness mm", "sheet mm", "sheets", "use", "parts mass g"], rows) + [""]
     lines += ["## Parts", ""]
     rows = []
+    masses = any(mat.grams_per_m2 is not None for mat in p.materials.values())
     for g in build.groups:
         for part in g.parts:
             x0, y0, x1, y1 = part.footprint
+            mass = [_mass(p.materials[part.material], part.area)] if masses else []
             rows.append([part.name, g.name, str(part.count), f"{x1 - x0:.1f} x {y1 - y0:.1f}", part.material,
-                         "yes" if part.rotate else "no"])
-    lines += _table(["part", "group", "copies", "size mm", "material", "may turn"], rows) + [""]
+                         *mass, "yes" if part.rotate else "no"])
+    header = ["part", "group", "copies", "size mm", "material"] + (["mass g each"] if masses else []) + ["may turn"]
+    lines += _table(header, rows) + [""]
     lines += ["## Sheets", "", f"Machine: bed {m.bed}, profile {prof.name}, kerf {m.kerf:g} mm"
               + (f", perforated scores {m.perforation[0]:g}/{m.perforation[1]:g} mm (cut/bridge)" if m.perforation
-                 else "") + f", margin {m.margin:g} mm, gap {m.gap:g} mm. Lay every sheet printed side up.", ""]
+                 else "") + f", margin {m.margin:g} mm, gap {m.gap:g} mm. Lay every sheet printed side up"
+              + (" (plates: top face up)." if any(g.kind in ("plate", "robot") for g in build.groups) else "."), ""]
     rows = []
     for s in build.sheets:
         names: dict[str, int] = {}
@@ -149,23 +180,34 @@ def jobsheet_markdown(build) -> str:
                      f"{100 * s.use:.1f} %", " ".join(s.files.get(f, "") for f in ("svg", "dxf")).strip() or "-"])
     lines += _table(["sheet", "parts", "use", "files"], rows) + [""]
     lines += ["## Machine operations, in file order", ""]
-    rows = []
-    for i, op in enumerate([o for o in CUT_ORDER if prof.has(o)], 1):
-        paths = [q for s in build.sheets for q in s.drawing.paths if q.op is op]
-        texts = sum(1 for s in build.sheets for t in s.drawing.texts if t.op is op)
-        length = sum(_polyline_length(q.points, q.closed) for q in paths)
-        style = prof.styles[op]
-        count = f"{len(paths)}" + (f" + {texts} texts" if texts else "")
-        rows.append([str(i), op.value.upper(), style.colour, OPERATION_TEXT[op], count, f"{length:.0f}"])
-    lines += _table(["order", "layer", "colour", "operation", "paths", "length mm"], rows) + [""]
+    for material in build.layouts:
+        sheets = [s for s in build.sheets if s.material == material]
+        if len(build.layouts) > 1:
+            lines += [f"### {material} ({p.materials[material].thickness:g} mm)", ""]
+        lines += _table(["order", "layer", "colour", "operation", "paths", "length mm"],
+                        _operations(sheets, prof)) + [""]
     lines += ["Test score power on a scrap of the same material first: a score must fold cleanly without "
               "cutting through.", "", "## Folding", ""]
     for g in build.groups:
-        if g.kind == "spring":
-            lines += _folding(g)
-        else:
-            lines += [f"### {g.name} x {g.count}", "", f"- {g.kind}: see its own assembly notes.", ""]
+        lines += _group_notes(g, p.materials)
     return "\n".join(lines) + "\n"
+
+
+def _operations(sheets, prof) -> list[list[str]]:
+    """The layers these sheets use, in cut order: paths and circles, texts, line length."""
+    rows = []
+    for op in CUT_ORDER:
+        if not prof.has(op):
+            continue
+        items = [q for s in sheets for q in (*s.drawing.paths, *s.drawing.circles) if q.op is op]
+        texts = sum(1 for s in sheets for t in s.drawing.texts if t.op is op)
+        if not items and not texts:
+            continue                        # acrylic plates: no scores, no glue marks
+        style = prof.styles[op]
+        count = f"{len(items)}" + (f" + {texts} texts" if texts else "")
+        rows.append([str(len(rows) + 1), op.value.upper(), style.colour, OPERATION_TEXT[op], count,
+                     f"{sum(q.length for q in items):.0f}"])
+    return rows
 
 
 def jobsheet_pdf(markdown: str, paper) -> bytes:

@@ -1,8 +1,9 @@
 """Parts: the Drawings a job cuts, grouped as the user listed them.
 
-A ``PartGroup`` is one entry of the part list (a spring, later a robot
-plate); it holds one ``Part`` per distinct drawing (a double-layer spring
-has an outer and an inner sheet) and the design it came from.  Kinds are
+A ``PartGroup`` is one entry of the part list (a spring, a plate, a whole
+robot); it holds one ``Part`` per distinct drawing (a double-layer spring
+has an outer and an inner sheet, a robot its springs' sheets and both
+plates, each on its own material) and the design it came from.  Kinds are
 looked up in ``PART_KINDS``; another module contributes parts by
 registering a provider ``provider(entry, material, context) -> PartGroup``
 (``register_part_kind``) or by handing ready ``PartGroup`` values to
@@ -13,7 +14,8 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable
+from types import MappingProxyType
+from typing import Any, Callable, Mapping
 
 from ..errors import SpecError
 from ..formats.drawing import Drawing, DrawOptions
@@ -73,17 +75,21 @@ class PartGroup:
 
 @dataclass(frozen=True)
 class PartContext:
-    """What a provider needs besides its entry: the drawing profile and options."""
+    """What a provider needs besides its entry: the drawing profile and options, and every
+    material of the project (a robot puts its plates on a second one)."""
 
     profile: Profile
     options: DrawOptions
     output: OutputOptions
+    materials: Mapping[str, Material] = field(default_factory=lambda: MappingProxyType({}))
 
 
 # -- kinds -----------------------------------------------------------------------------------------
 
 Provider = Callable[[PartEntry, Material, PartContext], PartGroup]
-PART_KINDS: dict[str, str | Provider] = {"spring": "rebo_fold.fabrication.springs:spring_group"}
+PART_KINDS: dict[str, str | Provider] = {"spring": "rebo_fold.fabrication.springs:spring_group",
+                                         "plate": "rebo_fold.fabrication.robot_parts:plate_group",
+                                         "robot": "rebo_fold.fabrication.robot_parts:robot_group"}
 
 
 def register_part_kind(kind: str, provider: str | Provider) -> None:
@@ -106,7 +112,7 @@ def part_context(project: Project) -> PartContext:
     # Parts are drawn tight (no margin, no label band): the sheet adds margins, gaps and labels.
     options = DrawOptions(margin=0.0, kerf=m.kerf, perforation=m.perforation, label=False,
                           glue_marks=project.output.glue_marks)
-    return PartContext(get_profile(m.profile), options, project.output)
+    return PartContext(get_profile(m.profile), options, project.output, project.materials)
 
 
 def resolve_groups(project: Project, extra_groups: tuple[PartGroup, ...] = ()) -> list[PartGroup]:

@@ -18,9 +18,16 @@ parameter is the key path in the file (``machine.kerf``, ``parts[1].count``,
     thickness = 0.2              # mm
     areal_density = 250          # g/m^2 (optional; gives part and sheet masses)
     sheet = [600, 400]           # stock sheet size (optional; default: the bed)
+    [materials.acrylic-3mm]
+    thickness = 3.0
+    density = 1.19               # g/cm^3 (optional, instead of areal_density)
     [[parts]]
     preset = "juggler"           # or a [parts.spec] table, as in `rebo pattern --spec`
     count = 3
+    [[parts]]
+    kind = "robot"               # the juggler kit: 3 tabbed springs and both plates per robot
+    material = "synthetic-paper" # the springs' material
+    plate_material = "acrylic-3mm"
     [output]
     formats = ["svg", "dxf", "pdf", "tiled"]
     tile_paper = "a4"            # a4 or letter
@@ -84,25 +91,49 @@ def _keys(data: Any, allowed: tuple[str, ...], where: str) -> dict[str, Any]:
     return data
 
 
+MAX_THICKNESS = 20.0      # mm: paper up to laser-cut acrylic plates
+
+
 @dataclass(frozen=True)
 class Material:
-    """A sheet material: thickness (mm), areal density (g/m^2, optional), stock sheet size."""
+    """A sheet material: thickness (mm); areal density (g/m^2) or density (g/cm^3), both
+    optional; stock sheet size."""
 
     name: str
     thickness: float = 0.2
     areal_density: float | None = None
     sheet: Size | None = None
     description: str = ""
+    density: float | None = None
 
     def __post_init__(self) -> None:
         check_name(self.name, "name")
-        object.__setattr__(self, "thickness", _number(self.thickness, "thickness", 0.0, 5.0, strict=True,
+        object.__setattr__(self, "thickness", _number(self.thickness, "thickness", 0.0, MAX_THICKNESS, strict=True,
                                                       example="0.2"))
         if self.areal_density is not None:
             object.__setattr__(self, "areal_density", _number(self.areal_density, "areal_density", 0.0, 1e5,
                                                               strict=True, example="250"))
+        if self.density is not None:
+            object.__setattr__(self, "density", _number(self.density, "density", 0.0, 30.0, strict=True,
+                                                        example="1.19"))
+            if self.areal_density is not None:
+                raise SpecError("density", f"= {self.density:g} g/cm^3 and areal_density = "
+                                f"{self.areal_density:g} g/m^2 are both given; a material's mass per area comes "
+                                "from one of them", "only density = 1.19 (g/cm^3), or only areal_density = 250 "
+                                "(g/m^2)")
         if self.sheet is not None:
             object.__setattr__(self, "sheet", parse_size(self.sheet, "sheet"))
+
+    @property
+    def grams_per_m2(self) -> float | None:
+        """Mass per sheet area: the areal density, or density x thickness (None if neither is known)."""
+        if self.areal_density is not None:
+            return self.areal_density
+        return None if self.density is None else self.density * self.thickness * 1e3   # g/cm^3 * mm -> g/m^2
+
+    def mass_g(self, area_mm2: float) -> float | None:
+        per_m2 = self.grams_per_m2
+        return None if per_m2 is None else area_mm2 * 1e-6 * per_m2
 
 
 @dataclass(frozen=True)
@@ -249,7 +280,7 @@ class Project:
 
 TOP_KEYS = ("project", "machine", "materials", "parts", "output")
 MACHINE_KEYS = ("bed", "profile", "kerf", "perforation", "margin", "gap")
-MATERIAL_KEYS = ("thickness", "areal_density", "sheet", "description")
+MATERIAL_KEYS = ("thickness", "areal_density", "density", "sheet", "description")
 OUTPUT_KEYS = ("stem", "formats", "tile_paper", "tile_overlap", "printer_margin", "labels", "glue_marks",
                "jobsheet", "zip")
 PART_COMMON = ("kind", "name", "count", "material", "rotate")
@@ -305,9 +336,14 @@ def project_from_dict(data: dict[str, Any]) -> Project:
                   output=output)
 
 
+KIND_NAMES = {"robot": "juggler", "plate": "juggler"}     # a default name for kinds without a preset
+
+
 def _default_name(table: dict[str, Any], index: int) -> str:
     preset = table.get("preset")
-    return preset if isinstance(preset, str) and _NAME.match(preset) else f"part{index + 1}"
+    if isinstance(preset, str) and _NAME.match(preset):
+        return preset
+    return KIND_NAMES.get(table.get("kind", "spring"), f"part{index + 1}")
 
 
 def load_project(path: Path) -> Project:
@@ -323,14 +359,43 @@ def load_project(path: Path) -> Project:
     return project_from_dict(data)
 
 
+JUGGLER = "juggler"
+
+
 def project_for_design(design: Any, name: str = "rebo", count: int = 1) -> Project:
     """A one-part project for `rebo build --preset NAME` or a spec given by flags
     (``design`` is a ReboSpec or DoubleSpec), with every other setting at its default;
-    the material's thickness is the design's."""
+    the material's thickness is the design's.  The unchanged ``juggler`` preset stands for
+    the whole juggler: ``count`` robots (``juggler_project``)."""
+    from ..pattern.presets import preset
+
+    if name == JUGGLER and design == preset(JUGGLER):
+        return juggler_project(count=count)
     layers = design.parts().values() if hasattr(design, "parts") else [design]
     thickness = max(s.thickness for s in layers)
     project = project_from_dict({"project": {"name": name}, "parts": [{"name": name, "count": count}],
                                  "materials": {DEFAULT_MATERIAL: {"thickness": thickness}},
                                  "output": {"stem": name}})
     entry = replace(project.parts[0], options={"design": design})
+    return replace(project, parts=(entry,))
+
+
+def juggler_project(robot: Any = None, name: str = JUGGLER, count: int = 1) -> Project:
+    """``count`` juggler robots (``assembly.robot.RobotSpec``, default: the paper's): their tabbed
+    springs on paper, their plates on acrylic, with the densities the bill of materials uses."""
+    from ..assembly.bom import ACRYLIC_DENSITY
+    from ..assembly.robot import RobotSpec
+    from ..fold3d.measure import AREAL_DENSITY_G_M2
+
+    robot = robot if robot is not None else RobotSpec()
+    paper = max(s.thickness for s in robot.spring.parts().values())
+    acrylic = f"acrylic-{robot.plate.thickness:g}mm"
+    project = project_from_dict({
+        "project": {"name": name}, "output": {"stem": name},
+        "materials": {DEFAULT_MATERIAL: {"thickness": paper, "areal_density": AREAL_DENSITY_G_M2},
+                      acrylic: {"thickness": robot.plate.thickness, "density": ACRYLIC_DENSITY,
+                                "description": "cast acrylic (PMMA)"}},
+        "parts": [{"kind": "robot", "name": name, "count": count, "material": DEFAULT_MATERIAL,
+                   "plate_material": acrylic}]})
+    entry = replace(project.parts[0], options={**project.parts[0].options, "design": robot})
     return replace(project, parts=(entry,))

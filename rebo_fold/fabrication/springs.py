@@ -7,7 +7,7 @@ from typing import Any
 from ..errors import SpecError
 from ..formats.drawing import build_drawing, spec_label
 from ..pattern.double import DoubleSpec
-from ..pattern.layout import PRINTED_SIDE_NOTE, build_pattern
+from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern, build_pattern
 from ..pattern.presets import preset as get_preset
 from ..pattern.spec import ReboSpec
 from .parts import Part, PartContext, PartGroup
@@ -82,6 +82,16 @@ def _tabs(pat, option: Any, where: str):
         raise rekey(exc, f"{where}.mount_tabs") from None
 
 
+def spring_part(name: str, pat: CreasePattern, layer: str, material: Material, count: int, rotate: bool,
+                ctx: PartContext, mount_tabs: Any = False) -> Part:
+    """One layer's crease pattern as a part (its label: the name and the spec)."""
+    label = f"{name}: {spec_label(pat)}" if ctx.output.labels else ""
+    return Part(name=name, drawing=build_drawing(pat, ctx.profile, ctx.options), material=material.name,
+                count=count, rotate=rotate, label=label, source=pat,
+                info={"kind": "spring", "layer": layer, "spec": pat.spec.to_dict(), "printed_side": PRINTED_SIDE_NOTE,
+                      "mount_tabs": mount_tabs})
+
+
 def spring_group(entry: PartEntry, material: Material, ctx: PartContext) -> PartGroup:
     design = _design(entry, material)
     layers = design.parts() if isinstance(design, DoubleSpec) else {"single": design}
@@ -89,13 +99,8 @@ def spring_group(entry: PartEntry, material: Material, ctx: PartContext) -> Part
     for layer, spec in layers.items():
         pat = _tabs(build_pattern(spec), entry.options.get("mount_tabs"), entry.where)
         name = entry.name if layer == "single" else f"{entry.name}-{layer}"
-        drawing = build_drawing(pat, ctx.profile, ctx.options)
-        label = f"{name}: {spec_label(pat)}" if ctx.output.labels else ""
-        parts.append(Part(name=name, drawing=drawing, material=material.name, count=entry.count,
-                          rotate=entry.rotate, label=label, source=pat,
-                          info={"kind": "spring", "layer": layer, "spec": spec.to_dict(),
-                                "printed_side": PRINTED_SIDE_NOTE,
-                                "mount_tabs": bool(entry.options.get("mount_tabs"))}))
+        parts.append(spring_part(name, pat, layer, material, entry.count, entry.rotate, ctx,
+                                 bool(entry.options.get("mount_tabs"))))
     info = {"design": design.to_dict()}
     if isinstance(design, DoubleSpec):
         info["nesting_clearance_mm"] = design.clearance
