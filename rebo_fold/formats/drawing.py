@@ -57,9 +57,10 @@ MAX_KERF = 1.0      # mm
 
 
 def _frozen_points(points: Any, name: str) -> np.ndarray:
+    """A read-only copy; shape checked (a sheet holds tens of thousands of paths: no more than that)."""
     arr = np.array(points, dtype=float)
-    if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) < 2 or not np.isfinite(arr).all():
-        raise ValueError(f"{name} must be two or more finite (x, y) points in mm, got shape {arr.shape}")
+    if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) < 2:
+        raise ValueError(f"{name} must be two or more (x, y) points in mm, got shape {arr.shape}")
     arr.flags.writeable = False
     return arr
 
@@ -84,7 +85,7 @@ class Path2D:
         if self.bulges is not None:
             b = np.array(self.bulges, dtype=float).reshape(-1)
             if len(b) != len(pts) or not np.isfinite(b).all():
-                raise ValueError(f"Path2D.bulges: one finite bulge per vertex ({len(pts)}), got {len(b)}")
+                raise ValueError(f"Path2D.bulges: one finite bulge per vertex ({len(pts)}), got {b.tolist()}")
             if not self.closed:
                 b[-1] = 0.0                 # the last vertex starts no segment
             if (np.abs(b) < TOL.bulge).all():
