@@ -3,6 +3,7 @@
 Run:  python benchmarks/bench_build.py
 Targets (issue "Fabrication bundle"): nesting 50 spring patterns on 600 x 400 mm
 sheets < 2 s; `rebo build --preset juggler` (a fresh process, imports included) < 5 s.
+The juggler kit rows nest each material apart (springs on paper, plates on acrylic).
 """
 
 from __future__ import annotations
@@ -17,30 +18,32 @@ from rebo_fold.fabrication.beds import BEDS
 from rebo_fold.fabrication.bundle import _items, build_bundle
 from rebo_fold.fabrication.nesting import lower_bound, nest
 from rebo_fold.fabrication.parts import resolve_groups
-from rebo_fold.fabrication.project import project_from_dict
+from rebo_fold.fabrication.project import juggler_project, project_from_dict
 from rebo_fold.fabrication.sheet import LABEL_BAND
 from timing import best_of
 
 
-
-
 def main() -> None:
     sheet = BEDS["laser-600x400"]
-    cases = [("25 juggler pairs (50 parts)", [{"preset": "juggler", "count": 25}]),
-             ("50 specimens, 6 kinds", [{"name": f"s{b}", "preset": f"specimen-{b}", "count": 8 + (b >= 40)}
-                                        for b in (20, 25, 30, 35, 40, 45)]),
-             ("200 juggler outers", [{"preset": "juggler-outer", "count": 200}])]
+    cases = [("25 juggler pairs (50 parts)", project_from_dict({"parts": [{"preset": "juggler", "count": 25}]})),
+             ("50 specimens, 6 kinds", project_from_dict({"parts": [
+                 {"name": f"s{b}", "preset": f"specimen-{b}", "count": 8 + (b >= 40)}
+                 for b in (20, 25, 30, 35, 40, 45)]})),
+             ("200 juggler outers", project_from_dict({"parts": [{"preset": "juggler-outer", "count": 200}]})),
+             ("5 juggler kits", juggler_project(count=5))]
     print(f"{'nesting on 600 x 400 mm':<32}{'parts':>6}{'sheets':>7}{'bound':>6}{'use %':>7}{'ms':>8}")
-    for name, parts in cases:
-        project = project_from_dict({"parts": parts})
+    for name, project in cases:
         groups = resolve_groups(project)
-        items = _items([p for g in groups for p in g.parts])
-        layout = nest(items, sheet, 10, 3, LABEL_BAND)
-        t = best_of(lambda: nest(items, sheet, 10, 3, LABEL_BAND))
-        area = sum(p.area * p.count for g in groups for p in g.parts)
-        use = 100 * area / (layout.sheet_count * sheet.width * sheet.height)
-        bound = lower_bound(items, sheet, 10, 3, LABEL_BAND)
-        print(f"{name:<32}{len(items):>6}{layout.sheet_count:>7}{bound:>6}{use:>7.1f}{t * 1e3:>8.1f}")
+        for material in project.materials:
+            mine = [p for g in groups for p in g.parts if p.material == material]
+            items = _items(mine)
+            layout = nest(items, sheet, 10, 3, LABEL_BAND)
+            t = best_of(lambda: nest(items, sheet, 10, 3, LABEL_BAND))
+            area = sum(p.area * p.count for p in mine)
+            use = 100 * area / (layout.sheet_count * sheet.width * sheet.height)
+            bound = lower_bound(items, sheet, 10, 3, LABEL_BAND)
+            label = name if len(project.materials) == 1 else f"{name}: {material}"
+            print(f"{label:<32}{len(items):>6}{layout.sheet_count:>7}{bound:>6}{use:>7.1f}{t * 1e3:>8.1f}")
 
     project = project_from_dict({"parts": [{"preset": "juggler", "count": 25}]})
     t = best_of(lambda: build_bundle(project), 2)

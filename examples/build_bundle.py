@@ -1,9 +1,11 @@
 """Build the example fabrication bundle and draw the pictures of docs/fabrication.md.
 
 Run:  python examples/build_bundle.py [--out build/juggler-lab]
-Writes docs/img/fabrication-sheet.png (a nested sheet) and
-docs/img/fabrication-tile.png (one page of its tiled A4 PDF); with --out also
-the whole bundle (as `rebo build examples/project.toml --out DIR` would).
+Writes docs/img/fabrication-sheet.png (a nested paper sheet),
+docs/img/fabrication-plates.png (the acrylic sheet with the juggler's plates)
+and docs/img/fabrication-tile.png (one page of the paper sheet's tiled A4
+PDF); with --out also the whole bundle (as `rebo build examples/project.toml
+--out DIR` would).
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ def main() -> None:
     build = build_bundle(project, progress=lambda m: print("build:", m))
     sheet = build.sheets[0]
     atomic_write(IMG / "fabrication-sheet.png", sheet_png(sheet.drawing, width_px=1400))
+    plates = next(s for s in build.sheets if s.material == "acrylic-3mm")
+    atomic_write(IMG / "fabrication-plates.png", sheet_png(plates.drawing, width_px=900))
     opt = project.output
     tiles = tile_grid(sheet.drawing.width, sheet.drawing.height, opt.tile_paper, opt.tile_overlap,
                       opt.printer_margin)
@@ -38,7 +42,8 @@ def main() -> None:
     fig = tile_figure(sheet.drawing, page, tiles, opt.tile_overlap,
                       f"{project.name} {sheet.material} sheet 1/{sheet.count}")
     atomic_write(IMG / "fabrication-tile.png", figure_png(fig, dpi=90))
-    print(f"wrote {IMG / 'fabrication-sheet.png'} and {IMG / 'fabrication-tile.png'}")
+    print(f"wrote {IMG / 'fabrication-sheet.png'}, {IMG / 'fabrication-plates.png'} and "
+          f"{IMG / 'fabrication-tile.png'}")
     for material, layout in build.layouts.items():
         print(f"{material}: {layout.sheet_count} sheet(s), {len(layout.placements)} parts, "
               f"nesting {layout.strategy}")
