@@ -46,10 +46,11 @@ def digest(folder):
 
 
 def test_build_preset_juggler_is_the_whole_kit_and_a_byte_identical_zip(tmp_path):
-    """`--preset juggler --count 2` is two robots: 6 tabbed springs (outer and inner sheets) on paper,
-    2 bottom and 2 top plates on 3 mm acrylic, in one bundle, manifest and job sheet."""
+    """`--preset juggler --count 1` is one robot: 3 tabbed springs (outer and inner sheets) on paper,
+    a bottom and a top plate on 3 mm acrylic, in one bundle, manifest and job sheet (--count N robots:
+    test_fabrication_project counts N = 2)."""
     out = tmp_path / "b"
-    args = ["build", "--preset", "juggler", "--count", "2", "--out", str(out), "--zip"]
+    args = ["build", "--preset", "juggler", "--count", "1", "--out", str(out), "--zip"]
     res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output
     manifest = json.loads((out / "manifest.json").read_text())
@@ -64,8 +65,8 @@ def test_build_preset_juggler_is_the_whole_kit_and_a_byte_identical_zip(tmp_path
     for s in manifest["sheets"]:
         for p in s["placements"]:
             placed[(s["material"], p["part"])] = placed.get((s["material"], p["part"]), 0) + 1
-    assert placed == {("paper", "juggler-outer"): 6, ("paper", "juggler-inner"): 6,
-                      ("acrylic-3mm", "juggler-bottom-plate"): 2, ("acrylic-3mm", "juggler-top-plate"): 2}
+    assert placed == {("paper", "juggler-outer"): 3, ("paper", "juggler-inner"): 3,
+                      ("acrylic-3mm", "juggler-bottom-plate"): 1, ("acrylic-3mm", "juggler-top-plate"): 1}
     parts = {p["name"]: p for p in manifest["parts"]}
     assert parts["juggler-outer"]["mount_tabs"]["count"] == 3 and parts["juggler-top-plate"]["kind"] == "plate"
     # the acrylic sheet's DXF: every plate hole a true circle, every outline three arcs
@@ -74,9 +75,9 @@ def test_build_preset_juggler_is_the_whole_kit_and_a_byte_identical_zip(tmp_path
     assert not doc.audit().has_errors
     msp = doc.modelspace()
     per_robot = 3 + 3 * 4 + 3 + 1                   # tendon and motor holes (bottom), tendon and wire (top)
-    assert len(msp.query("CIRCLE[layer=='CUT']")) == 2 * per_robot
+    assert len(msp.query("CIRCLE[layer=='CUT']")) == per_robot
     outlines = [e for e in msp.query("LWPOLYLINE[layer=='CUT']") if e.closed and e.has_arc]
-    assert len(outlines) == 4 and all(sum(v.dxftype() == "ARC" for v in e.virtual_entities()) == 3
+    assert len(outlines) == 2 and all(sum(v.dxftype() == "ARC" for v in e.virtual_entities()) == 3
                                       for e in outlines)
     sheet = (out / "juggler-jobsheet.md").read_text()
     assert "### acrylic-3mm (3 mm)" in sheet and "MOUNTAIN" not in sheet.split("### acrylic-3mm (3 mm)")[1] \

@@ -68,3 +68,25 @@ def test_reference_fold_library_rebuilds_our_faces_and_converts_to_oripa(tmp_pat
     seen = json.loads(out)
     assert seen["rebuilt"] == seen["ours"] == len(pat.faces_vertices)   # same planar faces from our edges
     assert seen["opx_lines"] == seen["edges"] == len(pat.edges_vertices)
+
+
+@pytest.mark.skipif(INKSCAPE is None, reason="inkscape is not installed")
+def test_inkscape_reads_a_plate_with_true_circles_and_arcs_at_true_size(tmp_path):
+    from rebo_fold.assembly.plates import plate_layout
+    from rebo_fold.assembly.robot import RobotSpec
+    from rebo_fold.formats.drawing import plate_drawing
+    from rebo_fold.formats.layers import PROFILES
+    from rebo_fold.formats.svg import drawing_to_svg
+
+    layout = plate_layout(RobotSpec(), "top")
+    path = tmp_path / "top-plate.svg"
+    path.write_bytes(drawing_to_svg(plate_drawing(layout), PROFILES["laser"]))
+
+    def width_mm(element: str) -> float:
+        out = subprocess.run([INKSCAPE, f"--query-id={element}", "--query-width", str(path)], capture_output=True,
+                             text=True, timeout=120, check=True).stdout
+        return float(out.split()[0]) / PX_PER_MM        # visible bounding box, the hairline included
+
+    x0, _, x1, _ = layout.bounds                        # the outline's arcs reach the bounds
+    assert width_mm("outline") == pytest.approx(x1 - x0, abs=0.05)
+    assert width_mm("sensor-outline") == pytest.approx(RobotSpec().sensor.diameter, abs=0.05)

@@ -151,9 +151,10 @@ def _summary(build: Build) -> dict:
                "nesting": layout.strategy}
         if mat.density is not None:
             row["density_g_per_cm3"] = mat.density
-        if mat.grams_per_m2 is not None:
+        mass = mat.mass_g(area)
+        if mat.grams_per_m2 is not None and mass is not None:
             row["grams_per_m2"] = round(mat.grams_per_m2, 3)
-            row["parts_mass_g"] = round(mat.mass_g(area), 3)
+            row["parts_mass_g"] = round(mass, 3)
         materials.append(row)
     sheets = []
     for s in build.sheets:

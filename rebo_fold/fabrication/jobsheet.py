@@ -195,7 +195,7 @@ def jobsheet_markdown(build) -> str:
 
 def _operations(sheets, prof) -> list[list[str]]:
     """The layers these sheets use, in cut order: paths and circles, texts, line length."""
-    rows = []
+    rows: list[list[str]] = []
     for op in CUT_ORDER:
         if not prof.has(op):
             continue

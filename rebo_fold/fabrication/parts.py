@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from types import MappingProxyType
 from typing import Any, Callable, Mapping
 
@@ -44,9 +45,10 @@ class Part:
             # Texts have no angle in the 2D model, so a turned part would carry a sideways-running label.
             object.__setattr__(self, "rotate", False)
 
-    @property
+    @cached_property
     def footprint(self) -> tuple[float, float, float, float]:
-        """(x0, y0, x1, y1): every line, arc, circle and text of the drawing, and its nominal box."""
+        """(x0, y0, x1, y1): every line, arc, circle and text of the drawing, and its nominal box
+        (computed once: the sheet asks for it for every line it places)."""
         return self.drawing.extent()
 
     @property

@@ -80,7 +80,8 @@ def _fitted_size(text: str, height: float, width: float | None) -> float:
     from matplotlib.font_manager import FontProperties
     from matplotlib.textpath import TextPath
 
-    natural = TextPath((0, 0), text, size=height, prop=FontProperties(family=RC["font.family"])).get_extents().width
+    font = FontProperties(family=str(RC["font.family"]))
+    natural = TextPath((0, 0), text, size=height, prop=font).get_extents().width
     return height if natural <= width else height * width / natural
 
 
@@ -193,21 +194,24 @@ def tile_figure(drawing: Drawing, tile: Tile, tiles: list[Tile], overlap: float,
     return fig
 
 
+TICK_SLACK = 1e-9         # mm: a tick that falls exactly on a tile's edge (or a 50 mm mark) still counts
+
+
 def _rulers(page, tile: Tile, m: float) -> None:
     """Ticks every 10 mm of sheet coordinate along the left and bottom edges of the printed region."""
     from matplotlib.collections import LineCollection
 
     segs = []
     fs = 1.6 * PT
-    for v in np.arange(np.ceil(tile.x0 / 10) * 10, tile.x1 + 1e-9, 10.0):
+    for v in np.arange(np.ceil(tile.x0 / 10) * 10, tile.x1 + TICK_SLACK, 10.0):
         px = m + v - tile.x0
-        big = abs(v % 50) < 1e-9
+        big = abs(v % 50) < TICK_SLACK
         segs.append([(px, m - (3.0 if big else 1.5)), (px, m - 0.5)])
         if big:
             page.text(px, m - 3.3, f"{v:g}", fontsize=fs, ha="center", va="top")
-    for v in np.arange(np.ceil(tile.y0 / 10) * 10, tile.y1 + 1e-9, 10.0):
+    for v in np.arange(np.ceil(tile.y0 / 10) * 10, tile.y1 + TICK_SLACK, 10.0):
         py = m + v - tile.y0
-        big = abs(v % 50) < 1e-9
+        big = abs(v % 50) < TICK_SLACK
         segs.append([(m - (3.0 if big else 1.5), py), (m - 0.5, py)])
         if big:
             page.text(m - 3.5, py, f"{v:g}", fontsize=fs, ha="right", va="center")

@@ -92,6 +92,8 @@ def _keys(data: Any, allowed: tuple[str, ...], where: str) -> dict[str, Any]:
 
 
 MAX_THICKNESS = 20.0      # mm: paper up to laser-cut acrylic plates
+MM2_PER_M2 = 1e6
+G_PER_M2_PER_G_CM3_MM = 1e3   # 1 g/cm^3 over 1 mm of thickness weighs 1000 g/m^2
 
 
 @dataclass(frozen=True)
@@ -129,11 +131,11 @@ class Material:
         """Mass per sheet area: the areal density, or density x thickness (None if neither is known)."""
         if self.areal_density is not None:
             return self.areal_density
-        return None if self.density is None else self.density * self.thickness * 1e3   # g/cm^3 * mm -> g/m^2
+        return None if self.density is None else self.density * self.thickness * G_PER_M2_PER_G_CM3_MM
 
     def mass_g(self, area_mm2: float) -> float | None:
         per_m2 = self.grams_per_m2
-        return None if per_m2 is None else area_mm2 * 1e-6 * per_m2
+        return None if per_m2 is None else area_mm2 / MM2_PER_M2 * per_m2
 
 
 @dataclass(frozen=True)

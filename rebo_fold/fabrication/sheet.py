@@ -44,13 +44,18 @@ def place_points(points: np.ndarray, part: Part, at: Placement) -> np.ndarray:
     return local + (at.x, at.y)
 
 
-def place(item: Path2D | Circle, part: Part, at: Placement) -> Path2D | Circle:
-    """One line or circle of ``part`` where ``at`` puts it; ids get the part and copy."""
-    name = f"{part.name}-{at.copy}-{item.name}" if item.name else ""
-    if isinstance(item, Circle):
-        centre = place_points(np.array([item.centre]), part, at)[0]
-        return replace(item, centre=(float(centre[0]), float(centre[1])), name=name)
-    return replace(item, points=place_points(item.points, part, at), name=name)
+def _placed_name(name: str, part: Part, at: Placement) -> str:
+    """Ids stay unique on the sheet: they get the part and the copy."""
+    return f"{part.name}-{at.copy}-{name}" if name else ""
+
+
+def place_path(path: Path2D, part: Part, at: Placement) -> Path2D:
+    return replace(path, points=place_points(path.points, part, at), name=_placed_name(path.name, part, at))
+
+
+def place_circle(circle: Circle, part: Part, at: Placement) -> Circle:
+    centre = place_points(np.array([circle.centre]), part, at)[0]
+    return replace(circle, centre=(float(centre[0]), float(centre[1])), name=_placed_name(circle.name, part, at))
 
 
 def fit_label(text: str, name: str, width: float) -> tuple[str, float] | None:
@@ -78,8 +83,8 @@ def sheet_drawing(layout: Layout, index: int, parts: dict[str, Part], prof: Prof
     texts: list[Text] = []
     for at in placed:
         part = parts[at.part]
-        paths += [place(p, part, at) for p in part.drawing.paths]
-        circles += [place(c, part, at) for c in part.drawing.circles]
+        paths += [place_path(p, part, at) for p in part.drawing.paths]
+        circles += [place_circle(c, part, at) for c in part.drawing.circles]
         for t in part.drawing.texts:                   # parts with texts never turn (Part.__post_init__)
             x, y = place_points(np.array([[t.x, t.y]]), part, at)[0]
             texts.append(replace(t, x=float(x), y=float(y)))

@@ -101,7 +101,7 @@ def spring_group(entry: PartEntry, material: Material, ctx: PartContext) -> Part
         name = entry.name if layer == "single" else f"{entry.name}-{layer}"
         parts.append(spring_part(name, pat, layer, material, entry.count, entry.rotate, ctx,
                                  bool(entry.options.get("mount_tabs"))))
-    info = {"design": design.to_dict()}
+    info: dict[str, Any] = {"design": design.to_dict()}
     if isinstance(design, DoubleSpec):
         info["nesting_clearance_mm"] = design.clearance
     return PartGroup(name=entry.name, kind="spring", count=entry.count, parts=tuple(parts), design=design,

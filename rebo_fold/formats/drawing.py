@@ -88,11 +88,9 @@ class Path2D:
                 raise ValueError(f"Path2D.bulges: one finite bulge per vertex ({len(pts)}), got {b.tolist()}")
             if not self.closed:
                 b[-1] = 0.0                 # the last vertex starts no segment
-            if (np.abs(b) < TOL.bulge).all():
-                b = None                    # all straight: the plain polyline
-            else:
-                b.flags.writeable = False
-            object.__setattr__(self, "bulges", b)
+            b.flags.writeable = False
+            straight = bool((np.abs(b) < TOL.bulge).all())
+            object.__setattr__(self, "bulges", None if straight else b)   # all straight: a plain polyline
 
     @property
     def is_arced(self) -> bool:
@@ -233,8 +231,10 @@ class Drawing:
 
     def extent(self) -> tuple[float, float, float, float]:
         """(x0, y0, x1, y1): the nominal box (0, 0, width, height) and everything drawn in it."""
-        boxes = [(np.zeros(2), np.array([self.width, self.height]))]
-        boxes += [it.bounds() for it in (*self.paths, *self.circles, *self.texts)]
+        straight = [p.points for p in self.paths if p.bulges is None]      # one vectorised min/max for these
+        pts = np.vstack([np.zeros((1, 2)), [[self.width, self.height]], *straight])
+        boxes = [(pts.min(axis=0), pts.max(axis=0))] + [p.bounds() for p in self.paths if p.bulges is not None]
+        boxes += [c.bounds() for c in self.circles] + [t.bounds() for t in self.texts]
         lo = np.min([b[0] for b in boxes], axis=0)
         hi = np.max([b[1] for b in boxes], axis=0)
         return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])

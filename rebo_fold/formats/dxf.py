@@ -64,7 +64,7 @@ def drawing_to_dxf(drawing: Drawing, prof: Profile) -> bytes:
                            dxfattribs=layer)
             continue
         pts = [(round(float(x), r), round(float(y), r)) for x, y in item.points]
-        if item.is_arced:
+        if item.bulges is not None:
             xyb = [(x, y, round(float(b), TOL.bulge_precision)) for (x, y), b in zip(pts, item.bulges)]
             msp.add_lwpolyline(xyb, format="xyb", close=item.closed, dxfattribs=layer)
         elif len(pts) == 2 and not item.closed:

@@ -31,7 +31,7 @@ def render_png(pattern, profile: str = "laser", options: DrawOptions | None = No
     legend_h = 0.35
     fig_w, fig_h = drawing.width * scale, drawing.height * scale + legend_h
     fig = Figure(figsize=(fig_w, fig_h))
-    ax = fig.add_axes([0.0, legend_h / fig_h, 1.0, 1.0 - legend_h / fig_h])
+    ax = fig.add_axes((0.0, legend_h / fig_h, 1.0, 1.0 - legend_h / fig_h))
     for op, colour in PREVIEW_COLOURS.items():
         segs = drawing.polylines(op)
         if segs:

@@ -89,7 +89,8 @@ def _stroke(item: Item, prof: Profile) -> dict[str, str]:
     style = prof.styles[item.op]
     colour = prof.border_colour if (item.role == "outline" and prof.border_colour) else style.colour
     crease = isinstance(item, Path2D) and item.role == "crease"
-    opacity = min(abs(item.fold_angle) / 180.0, 1.0) if (prof.opacity_from_angle and crease) else 1.0
+    angle = item.fold_angle if isinstance(item, Path2D) else 0.0
+    opacity = min(abs(angle) / 180.0, 1.0) if (prof.opacity_from_angle and crease) else 1.0
     attrs = {"stroke": colour, "stroke_opacity": _num(opacity), "stroke_width": _num(style.width / u),
              "fill": "none"}
     if style.dasharray:
