@@ -304,3 +304,15 @@ def test_dxf_bytes_are_the_same_in_any_thread_and_touch_no_global_option(monkeyp
     for var in ("$TDCREATE", "$TDUCREATE", "$TDUPDATE", "$TDUUPDATE"):
         assert float(header[var]) == pytest.approx(juliandate(datetime(2000, 1, 1)))
     assert header["$VERSIONGUID"] == header["$FINGERPRINTGUID"] == "{00000000-0000-0000-0000-000000000000}"
+
+
+def test_a_profile_draws_only_its_own_layers():
+    from rebo_fold.formats.dxf import drawing_to_dxf
+    from rebo_fold.formats.svg import drawing_to_svg
+
+    sim = PROFILES["simulator"]                      # cut, mountain, valley: no label layer
+    root = ET.fromstring(drawing_to_svg(arced_drawing(), sim))
+    assert not root.findall(".//s:text", NS) and len(root.findall(".//s:circle", NS)) == 1   # the hole, no ring
+    assert all(el.tag.split("}")[1] != "g" for el in root)
+    doc = ezdxf.read(io.StringIO(drawing_to_dxf(arced_drawing(), sim).decode()))
+    assert {e.dxf.layer for e in doc.modelspace()} == {"CUT", "VALLEY"} and "LABEL" not in doc.layers

@@ -50,14 +50,14 @@ def drawing_to_dxf(drawing: Drawing, prof: Profile) -> bytes:
             doc.layers.add(op.value.upper(), color=style.aci, linetype=style.linetype)
     msp = doc.modelspace()
     r = TOL.precision
-    for text in drawing.texts:
+    for text in (t for t in drawing.texts if prof.has(t.op)):    # a profile draws only its own layers
         entity = msp.add_text(text.text, height=text.height, dxfattribs={"layer": text.op.value.upper()})
         start = (round(text.x, r), round(text.y, r))
         if text.width is None:
             entity.set_placement(start)
         else:                               # squeezed or stretched to exactly its width
             entity.set_placement(start, (round(text.x + text.width, r), start[1]), align=TextEntityAlignment.FIT)
-    for item in drawing.ordered():
+    for item in (it for it in drawing.ordered() if prof.has(it.op)):
         layer = {"layer": item.op.value.upper()}
         if isinstance(item, Circle):
             msp.add_circle((round(item.centre[0], r), round(item.centre[1], r)), round(item.radius, r),

@@ -59,6 +59,8 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
         if prof.has(op) and not prof.flat:
             target(op)
     for item in drawing.ordered():
+        if not prof.has(item.op):              # the profile has no such layer (simulator: no labels)
+            continue
         attrs = _stroke(item, prof)
         if isinstance(item, Circle):
             add(item, dwg.circle(center=pt(item.centre), r=_num(item.radius / u), **attrs))
@@ -70,7 +72,7 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
                     add(item, dwg.path(d=f"M {' '.join(pt(p))} {_arc_to(p, q, b, pt, u)}", **attrs))
         else:
             add(item, dwg.path(d=_path_data(item, pt, u), **attrs))
-    for text in drawing.texts:
+    for text in (t for t in drawing.texts if prof.has(t.op)):
         style = prof.styles[text.op]
         el = dwg.text(text.text, insert=pt((text.x, text.y)), fill=style.colour, stroke="none",
                       font_size=_num(text.height / u), font_family="sans-serif")
