@@ -57,7 +57,7 @@ MAX_KERF = 1.0      # mm
 
 
 def _frozen_points(points: Any, name: str) -> np.ndarray:
-    """A read-only copy; shape checked (a sheet holds tens of thousands of paths: no more than that)."""
+    """A read-only copy, its shape checked (only that: a sheet holds tens of thousands of paths)."""
     arr = np.array(points, dtype=float)
     if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) < 2:
         raise ValueError(f"{name} must be two or more (x, y) points in mm, got shape {arr.shape}")

@@ -50,8 +50,8 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
             groups[op] = g
         return groups[op]
 
-    def add(item: Item, element) -> None:
-        if item.name:
+    def add(item: Item, element, named: bool = True) -> None:
+        if item.name and named:
             element.attribs["id"] = item.name
         target(item.op).add(element)
 
@@ -65,11 +65,11 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
         if isinstance(item, Circle):
             add(item, dwg.circle(center=pt(item.centre), r=_num(item.radius / u), **attrs))
         elif prof.flat or (len(item.points) == 2 and not item.closed and not item.is_arced):
-            for p, q, b in item.segments():    # flat files: one element per segment
+            for i, (p, q, b) in enumerate(item.segments()):    # flat files: one element per segment
                 if arcs.is_straight(b):
-                    add(item, dwg.line(start=pt(p), end=pt(q), **attrs))
+                    add(item, dwg.line(start=pt(p), end=pt(q), **attrs), named=i == 0)   # ids stay unique
                 else:
-                    add(item, dwg.path(d=f"M {' '.join(pt(p))} {_arc_to(p, q, b, pt, u)}", **attrs))
+                    add(item, dwg.path(d=f"M {' '.join(pt(p))} {_arc_to(p, q, b, pt, u)}", **attrs), named=i == 0)
         else:
             add(item, dwg.path(d=_path_data(item, pt, u), **attrs))
     for text in (t for t in drawing.texts if prof.has(t.op)):
