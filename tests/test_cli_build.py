@@ -6,6 +6,7 @@ import hashlib
 import json
 import zipfile
 
+import ezdxf
 import pytest
 from typer.testing import CliRunner
 
@@ -44,18 +45,43 @@ def digest(folder):
             for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
-def test_build_preset_writes_a_bundle_and_a_byte_identical_zip(tmp_path):
+def test_build_preset_juggler_is_the_whole_kit_and_a_byte_identical_zip(tmp_path):
+    """`--preset juggler --count 1` is one robot: 3 tabbed springs (outer and inner sheets) on paper,
+    a bottom and a top plate on 3 mm acrylic, in one bundle, manifest and job sheet (--count N robots:
+    test_fabrication_project counts N = 2)."""
     out = tmp_path / "b"
-    res = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip"])
+    args = ["build", "--preset", "juggler", "--count", "1", "--out", str(out), "--zip"]
+    res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output
     manifest = json.loads((out / "manifest.json").read_text())
+    materials = {m["name"]: m for m in manifest["materials"]}
+    assert set(materials) == {"paper", "acrylic-3mm"} and materials["acrylic-3mm"]["thickness_mm"] == 3
     formats = sorted(f["format"] for f in manifest["files"])
-    assert formats.count("svg") == formats.count("dxf") == manifest["materials"][0]["sheets"] >= 1
+    assert formats.count("svg") == formats.count("dxf") == sum(m["sheets"] for m in materials.values()) >= 2
     assert {"markdown", "zip"} <= set(formats) and "printed side" in manifest["printed_side"]
     for f in manifest["files"]:
         assert (out / f["path"]).is_file()
-    placed = [p for s in manifest["sheets"] for p in s["placements"]]
-    assert sorted({p["part"] for p in placed}) == ["juggler-inner", "juggler-outer"] and len(placed) == 6
+    placed: dict[tuple[str, str], int] = {}
+    for s in manifest["sheets"]:
+        for p in s["placements"]:
+            placed[(s["material"], p["part"])] = placed.get((s["material"], p["part"]), 0) + 1
+    assert placed == {("paper", "juggler-outer"): 3, ("paper", "juggler-inner"): 3,
+                      ("acrylic-3mm", "juggler-bottom-plate"): 1, ("acrylic-3mm", "juggler-top-plate"): 1}
+    parts = {p["name"]: p for p in manifest["parts"]}
+    assert parts["juggler-outer"]["mount_tabs"]["count"] == 3 and parts["juggler-top-plate"]["kind"] == "plate"
+    # the acrylic sheet's DXF: every plate hole a true circle, every outline three arcs
+    acrylic = next(s for s in manifest["sheets"] if s["material"] == "acrylic-3mm")
+    doc = ezdxf.readfile(out / acrylic["files"]["dxf"])
+    assert not doc.audit().has_errors
+    msp = doc.modelspace()
+    per_robot = 3 + 3 * 4 + 3 + 1                   # tendon and motor holes (bottom), tendon and wire (top)
+    assert len(msp.query("CIRCLE[layer=='CUT']")) == per_robot
+    outlines = [e for e in msp.query("LWPOLYLINE[layer=='CUT']") if e.closed and e.has_arc]
+    assert len(outlines) == 2 and all(sum(v.dxftype() == "ARC" for v in e.virtual_entities()) == 3
+                                      for e in outlines)
+    sheet = (out / "juggler-jobsheet.md").read_text()
+    assert "### acrylic-3mm (3 mm)" in sheet and "MOUNTAIN" not in sheet.split("### acrylic-3mm (3 mm)")[1] \
+        .split("Test score power")[0]
     with zipfile.ZipFile(out / "juggler.zip") as zf:
         names = zf.namelist()
         assert "juggler/manifest.json" in names and all(n.startswith("juggler/") for n in names)
@@ -63,12 +89,20 @@ def test_build_preset_writes_a_bundle_and_a_byte_identical_zip(tmp_path):
         assert zf.read("juggler/juggler-jobsheet.md") == (out / "juggler-jobsheet.md").read_bytes()
     first = digest(out)
     # a second run refuses to overwrite, then with --force writes the very same bytes
-    again = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip"])
+    again = runner.invoke(app, args)
     assert again.exit_code == 2 and "--force" in again.output
-    forced = runner.invoke(app, ["build", "--preset", "juggler", "--count", "3", "--out", str(out), "--zip",
-                                 "--force"])
+    forced = runner.invoke(app, [*args, "--force"])
     assert forced.exit_code == 0, forced.output
     assert digest(out) == first
+
+
+def test_build_preset_juggler_with_spec_flags_is_just_the_springs(tmp_path):
+    out = tmp_path / "s"
+    res = runner.invoke(app, ["build", "--preset", "juggler", "--layers", "6", "--format", "svg", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert [m["name"] for m in manifest["materials"]] == ["paper"]
+    assert sorted(p["name"] for p in manifest["parts"]) == ["juggler-inner", "juggler-outer"]
 
 
 def test_build_project_file_and_progress(tmp_path):
@@ -103,3 +137,22 @@ def test_bad_project_is_one_line_exit_2_and_writes_nothing(tmp_path, text, flags
     lines = [line for line in res.output.splitlines() if line.startswith("rebo: error:")]
     assert len(lines) == 1 and lines[0].startswith(f"rebo: error: {key}"), res.output
     assert not out.exists()
+
+
+def test_sheet_dxf_bytes_do_not_depend_on_the_hash_seed(tmp_path):
+    """ezdxf orders the CLASSES section by iterating a set; with seeds 5 and 42 the juggler's
+    sheet used to swap LAYOUT and ACDBPLACEHOLDER.  Two processes, two seeds, one set of bytes."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    digests = []
+    for seed in ("5", "42"):
+        out = tmp_path / seed
+        subprocess.run([sys.executable, "-m", "rebo_fold", "build", "--preset", "juggler", "--format", "dxf",
+                        "--out", str(out)], cwd=root, check=True, capture_output=True,
+                       env={**os.environ, "PYTHONHASHSEED": seed})
+        digests.append(digest(out / "sheets"))
+    assert digests[0] == digests[1] and len(digests[0]) >= 1

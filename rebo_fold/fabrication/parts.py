@@ -1,8 +1,9 @@
 """Parts: the Drawings a job cuts, grouped as the user listed them.
 
-A ``PartGroup`` is one entry of the part list (a spring, later a robot
-plate); it holds one ``Part`` per distinct drawing (a double-layer spring
-has an outer and an inner sheet) and the design it came from.  Kinds are
+A ``PartGroup`` is one entry of the part list (a spring, a plate, a whole
+robot); it holds one ``Part`` per distinct drawing (a double-layer spring
+has an outer and an inner sheet, a robot its springs' sheets and both
+plates, each on its own material) and the design it came from.  Kinds are
 looked up in ``PART_KINDS``; another module contributes parts by
 registering a provider ``provider(entry, material, context) -> PartGroup``
 (``register_part_kind``) or by handing ready ``PartGroup`` values to
@@ -13,12 +14,12 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable
-
-import numpy as np
+from functools import cached_property
+from types import MappingProxyType
+from typing import Any, Callable, Mapping
 
 from ..errors import SpecError
-from ..formats.drawing import CHAR_WIDTH, Drawing, DrawOptions
+from ..formats.drawing import Drawing, DrawOptions
 from ..formats.layers import Operation, Profile, profile as get_profile
 from .project import Machine, Material, OutputOptions, PartEntry, Project, check_name, rekey
 
@@ -44,20 +45,22 @@ class Part:
             # Texts have no angle in the 2D model, so a turned part would carry a sideways-running label.
             object.__setattr__(self, "rotate", False)
 
-    @property
+    @cached_property
     def footprint(self) -> tuple[float, float, float, float]:
-        """(x0, y0, x1, y1): every line and text of the drawing, and its nominal box."""
-        return footprint(self.drawing)
+        """(x0, y0, x1, y1): every line, arc, circle and text of the drawing, and its nominal box
+        (computed once: the sheet asks for it for every line it places)."""
+        return self.drawing.extent()
 
     @property
     def area(self) -> float:
-        """Material in one copy (mm^2): outlines minus closed inner cuts."""
+        """Material in one copy (mm^2): outlines (arcs included) minus closed inner cuts and holes."""
+        d = self.drawing
         total = 0.0
-        for p in self.drawing.paths:
+        for p in d.paths:
             if p.op is Operation.CUT and p.closed and len(p.points) >= 3:
-                a = abs(polygon_area(p.points))
+                a = abs(p.area)
                 total += a if p.role == "outline" else -a
-        return total
+        return total - sum(c.area for c in d.circles if c.op is Operation.CUT)
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,32 +77,21 @@ class PartGroup:
 
 @dataclass(frozen=True)
 class PartContext:
-    """What a provider needs besides its entry: the drawing profile and options."""
+    """What a provider needs besides its entry: the drawing profile and options, and every
+    material of the project (a robot puts its plates on a second one)."""
 
     profile: Profile
     options: DrawOptions
     output: OutputOptions
-
-
-def polygon_area(points: np.ndarray) -> float:
-    x, y = points[:, 0], points[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-
-
-def footprint(d: Drawing) -> tuple[float, float, float, float]:
-    pts = [np.array([[0.0, 0.0], [d.width, d.height]])] + [p.points for p in d.paths]
-    for t in d.texts:
-        pts.append(np.array([[t.x, t.y - 0.3 * t.height], [t.x + CHAR_WIDTH * t.height * len(t.text),
-                                                           t.y + t.height]]))
-    allp = np.vstack(pts)
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+    materials: Mapping[str, Material] = field(default_factory=lambda: MappingProxyType({}))
 
 
 # -- kinds -----------------------------------------------------------------------------------------
 
 Provider = Callable[[PartEntry, Material, PartContext], PartGroup]
-PART_KINDS: dict[str, str | Provider] = {"spring": "rebo_fold.fabrication.springs:spring_group"}
+PART_KINDS: dict[str, str | Provider] = {"spring": "rebo_fold.fabrication.springs:spring_group",
+                                         "plate": "rebo_fold.fabrication.robot_parts:plate_group",
+                                         "robot": "rebo_fold.fabrication.robot_parts:robot_group"}
 
 
 def register_part_kind(kind: str, provider: str | Provider) -> None:
@@ -122,7 +114,7 @@ def part_context(project: Project) -> PartContext:
     # Parts are drawn tight (no margin, no label band): the sheet adds margins, gaps and labels.
     options = DrawOptions(margin=0.0, kerf=m.kerf, perforation=m.perforation, label=False,
                           glue_marks=project.output.glue_marks)
-    return PartContext(get_profile(m.profile), options, project.output)
+    return PartContext(get_profile(m.profile), options, project.output, project.materials)
 
 
 def resolve_groups(project: Project, extra_groups: tuple[PartGroup, ...] = ()) -> list[PartGroup]:

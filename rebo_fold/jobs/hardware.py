@@ -87,8 +87,10 @@ def robot(spec: Any, *, preview: bool = True, options: Any = None,
     from ..assembly.robot import N_LEGS
     from ..formats import render
     from ..formats.bom import bom_json, bom_markdown
-    from ..formats.drawing import DrawOptions, build_drawing
-    from ..formats.plate2d import plate_drawing, render_plate_dxf, render_plate_svg
+    from ..formats.drawing import DrawOptions, build_drawing, plate_drawing
+    from ..formats.dxf import drawing_to_dxf
+    from ..formats.layers import PROFILES
+    from ..formats.svg import drawing_to_svg
     from ..pattern.layout import PRINTED_SIDE_NOTE
 
     say = progress or (lambda _text: None)
@@ -112,12 +114,13 @@ def robot(spec: Any, *, preview: bool = True, options: Any = None,
         files[part] = f"{part}.svg, {part}.dxf, {part}.fold"
 
     say("plates")
+    laser = PROFILES["laser"]
     for plate in plates.values():
-        drawing = plate_drawing(plate, kerf=spec.plate.kerf)
+        plate_d = plate_drawing(plate, kerf=spec.plate.kerf)
         meta = dict(part=plate.part, quantity=1, units="mm", profile="laser", thickness_mm=plate.thickness,
-                    plate_centre_mm=drawing.metadata["plate_centre_mm"], seen_from="+z (above)")
-        out.add(f"{plate.part}.svg", render_plate_svg(drawing), format="svg", **meta)
-        out.add(f"{plate.part}.dxf", render_plate_dxf(drawing), format="dxf", **meta)
+                    plate_centre_mm=plate_d.metadata["plate_centre_mm"], seen_from="+z (above)")
+        out.add(f"{plate.part}.svg", drawing_to_svg(plate_d, laser), format="svg", **meta)
+        out.add(f"{plate.part}.dxf", drawing_to_dxf(plate_d, laser), format="dxf", **meta)
         files[plate.part] = f"{plate.part}.svg, {plate.part}.dxf"
 
     say("pulley")
