@@ -14,13 +14,14 @@ import sys
 import tempfile
 import time
 
+from timing import best_of
+
 from rebo_fold.fabrication.beds import BEDS
 from rebo_fold.fabrication.bundle import _items, build_bundle
 from rebo_fold.fabrication.nesting import lower_bound, nest
 from rebo_fold.fabrication.parts import resolve_groups
 from rebo_fold.fabrication.project import juggler_project, project_from_dict
 from rebo_fold.fabrication.sheet import LABEL_BAND
-from timing import best_of
 
 
 def main() -> None:
@@ -38,7 +39,7 @@ def main() -> None:
             mine = [p for g in groups for p in g.parts if p.material == material]
             items = _items(mine)
             layout = nest(items, sheet, 10, 3, LABEL_BAND)
-            t = best_of(lambda: nest(items, sheet, 10, 3, LABEL_BAND))
+            t = best_of(lambda items=items: nest(items, sheet, 10, 3, LABEL_BAND))
             area = sum(p.area * p.count for p in mine)
             use = 100 * area / (layout.sheet_count * sheet.width * sheet.height)
             bound = lower_bound(items, sheet, 10, 3, LABEL_BAND)

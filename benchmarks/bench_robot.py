@@ -10,9 +10,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
 from timing import best_of
-
-
 
 
 def main() -> None:
@@ -20,12 +19,12 @@ def main() -> None:
     from rebo_fold.assembly.checks import robot_checks
     from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
     from rebo_fold.assembly.preview import assembly_parts
-    from rebo_fold.formats.robot_preview import glb_bytes, preview_png
     from rebo_fold.assembly.pulley import pulley_mesh
     from rebo_fold.assembly.robot import RobotSpec
     from rebo_fold.formats.drawing import plate_drawing
     from rebo_fold.formats.dxf import drawing_to_dxf
     from rebo_fold.formats.layers import PROFILES
+    from rebo_fold.formats.robot_preview import glb_bytes, preview_png
     from rebo_fold.formats.svg import drawing_to_svg
     from rebo_fold.jobs import robot as robot_job
 

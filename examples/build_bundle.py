@@ -14,11 +14,11 @@ import argparse
 from pathlib import Path
 
 from rebo_fold import jobs
-from rebo_fold.outputs import atomic_write, write_result
 from rebo_fold.fabrication.pdf import figure_png, tile_figure
 from rebo_fold.fabrication.preview import sheet_png
 from rebo_fold.fabrication.project import load_project
 from rebo_fold.fabrication.tiles import tile_grid
+from rebo_fold.outputs import atomic_write, write_result
 
 HERE = Path(__file__).resolve().parent
 IMG = HERE.parent / "docs" / "img"

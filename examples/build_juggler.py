@@ -13,14 +13,14 @@ from pathlib import Path
 
 from rebo_fold import jobs
 from rebo_fold.assembly.bom import build_bom
-from rebo_fold.formats.bom import bom_markdown
 from rebo_fold.assembly.plates import plate_layout, tabbed_patterns
 from rebo_fold.assembly.preview import assembly_parts
-from rebo_fold.formats.robot_preview import preview_png
 from rebo_fold.assembly.pulley import pulley_mesh
 from rebo_fold.assembly.robot import RobotSpec
+from rebo_fold.formats.bom import bom_markdown
 from rebo_fold.formats.drawing import Drawing, build_drawing, plate_drawing
 from rebo_fold.formats.png import render_png
+from rebo_fold.formats.robot_preview import preview_png
 from rebo_fold.outputs import atomic_write, write_result
 
 ROOT = Path(__file__).resolve().parent.parent

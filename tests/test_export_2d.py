@@ -57,7 +57,7 @@ def no_overlaps(lines) -> bool:
 def test_laser_svg_true_size_colours_and_lengths(spec):
     pat = build_pattern(spec)
     opt = DrawOptions(margin=5)
-    root, (w, h, vb, unit), segs, closed = parse_svg(render(pat, "svg", profile="laser", options=opt))
+    _root, (w, h, vb, unit), segs, closed = parse_svg(render(pat, "svg", profile="laser", options=opt))
     assert vb[:2] == [0, 0] and unit == pytest.approx(1.0)
     assert w == pytest.approx(pat.width + 10) and h > pat.height + 10
     prof = PROFILES["laser"].styles
@@ -76,7 +76,7 @@ def test_laser_svg_true_size_colours_and_lengths(spec):
 
 def test_simulator_svg_uses_only_importer_colours_and_fold_opacity():
     pat = build_pattern(ReboSpec())
-    root, (w, h, vb, unit), segs, closed = parse_svg(render(pat, "svg", profile="simulator"))
+    root, (w, _h, vb, unit), segs, closed = parse_svg(render(pat, "svg", profile="simulator"))
     assert unit == pytest.approx(0.1) and w == pytest.approx(vb[2] * 0.1)
     assert not closed and all(el.tag.split("}")[1] != "g" for el in root)
     allowed = {"#000000", "#FF0000", "#0000FF", "#00FF00", "#FFFF00", "#FF00FF"}

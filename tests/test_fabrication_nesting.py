@@ -16,9 +16,9 @@ from shapely.ops import unary_union
 from rebo_fold.errors import SpecError
 from rebo_fold.fabrication.beds import BEDS, Size
 from rebo_fold.fabrication.bundle import build_bundle
-from rebo_fold.outputs import write_result
 from rebo_fold.fabrication.nesting import Item, check_separation, lower_bound, nest
 from rebo_fold.fabrication.project import project_from_dict
+from rebo_fold.outputs import write_result
 
 LASER = {"cut": "#FF0000"}
 

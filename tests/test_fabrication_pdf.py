@@ -57,7 +57,7 @@ def juggler_build():
 
 
 def test_true_size_and_tiled_pdfs_have_the_expected_pages(juggler_build):
-    project, b = juggler_build
+    _project, b = juggler_build
     files = {f.path: f.data for f in b.outputs.files}
     meta = {f.path: f.meta for f in b.outputs.files}
     assert b.sheets

@@ -134,11 +134,12 @@ def test_bad_toml_is_one_line(tmp_path):
 
 
 def test_another_module_can_contribute_parts():
-    from rebo_fold.formats.drawing import Drawing, Path2D
-    from rebo_fold.formats.layers import Operation
+    import numpy as np
+
     from rebo_fold.fabrication.bundle import build_bundle
     from rebo_fold.fabrication.parts import Part, PartGroup, register_part_kind
-    import numpy as np
+    from rebo_fold.formats.drawing import Drawing, Path2D
+    from rebo_fold.formats.layers import Operation
 
     def plate(entry, material, ctx):
         tri = np.array([[0, 0], [60, 0], [30, 52]], float)

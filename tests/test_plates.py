@@ -71,7 +71,7 @@ def test_dxf_holes_and_slots_match_the_springs(robot, name):
     layout = plate_layout(robot, name)
     drawing = plate_drawing(layout)
     origin = origin_of(drawing)
-    doc, ents = read_dxf(render_plate_dxf(drawing))
+    _doc, ents = read_dxf(render_plate_dxf(drawing))
     legs = robot.leg_positions() + origin
     circles = [e for e in ents if e.dxftype() == "CIRCLE" and e.dxf.layer == "CUT"]
     centres = np.array([(c.dxf.center.x, c.dxf.center.y) for c in circles])
@@ -234,7 +234,7 @@ def test_a_turned_plate_keeps_true_circles_and_arcs_on_the_sheet():
     assert at.rotated and at.part == "juggler-bottom-plate"
     # expected positions straight from the layout: plate frame -> the part's footprint (the outline's
     # box, grown by kerf/2) -> turned 90 degrees counter-clockwise onto the sheet at the placement
-    x0, y0, x1, y1 = np.array(layout.bounds) + np.array([-1, -1, 1, 1]) * kerf / 2
+    x0, y0, _x1, y1 = np.array(layout.bounds) + np.array([-1, -1, 1, 1]) * kerf / 2
 
     def on_sheet(p):
         u, v = p[0] - x0, p[1] - y0

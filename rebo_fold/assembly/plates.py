@@ -20,7 +20,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..pattern.layout import build_pattern
+from ..pattern.layout import CreasePattern, build_pattern
 from ..pattern.mount_tabs import add_mount_tabs, tab_hinges
 from .robot import RobotSpec
 
@@ -147,7 +147,7 @@ class PlateLayout:
         return [h for h in self.holes if h.name.startswith(prefix)]
 
 
-def tabbed_patterns(robot: RobotSpec) -> dict[str, object]:
+def tabbed_patterns(robot: RobotSpec) -> dict[str, CreasePattern]:
     """The outer and inner crease patterns with their mounting tabs."""
     tabs = robot.layer_tabs()
     return {layer: add_mount_tabs(build_pattern(spec), tabs=tabs[layer])
@@ -161,7 +161,7 @@ def corner_radius(robot: RobotSpec) -> float:
     return max(robot.spring_outer_radius, reach) + robot.plate.edge_margin
 
 
-def slots_for(robot: RobotSpec, end: str, patterns: dict[str, object] | None = None) -> list[Slot]:
+def slots_for(robot: RobotSpec, end: str, patterns: dict[str, CreasePattern] | None = None) -> list[Slot]:
     patterns = patterns or tabbed_patterns(robot)
     clearance = robot.plate.slot_clearance
     out = []
@@ -188,7 +188,7 @@ def _title(robot: RobotSpec, name: str, corners: np.ndarray, r: float) -> list[L
     return [Label(lines[0], x, 1.0, h), Label(lines[1], x, -1.0 - h, h)]
 
 
-def plate_layout(robot: RobotSpec, name: str, patterns: dict[str, object] | None = None) -> PlateLayout:
+def plate_layout(robot: RobotSpec, name: str, patterns: dict[str, CreasePattern] | None = None) -> PlateLayout:
     """The bottom or top plate of ``robot``."""
     if name not in PLATES:
         raise ValueError(f"plate {name!r}: one of {PLATES}")

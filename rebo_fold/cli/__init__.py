@@ -8,7 +8,7 @@ computing modules inside the command functions, so ``rebo --help`` and
 from __future__ import annotations
 
 import sys
-from typing import Annotated, Optional
+from typing import Annotated, Any, Optional
 
 import typer
 from typer.core import TyperGroup
@@ -25,7 +25,7 @@ def _flags_show_no_type() -> None:
     if option is None or original is None or getattr(original, "_rebo", False):
         return
 
-    def display_type_rich(self, ctx):  # type: ignore[no-untyped-def]
+    def display_type_rich(self: Any, ctx: Any) -> Any:
         if getattr(self, "is_flag", False) and self.metavar is None:
             return None
         return original(self, ctx)

@@ -9,8 +9,9 @@ same project always gives the same bytes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Any
 
 from ..formats.drawing import Drawing
 from ..formats.layers import profile as get_profile
@@ -131,10 +132,10 @@ def build_bundle(project: Project, extra_groups: tuple[PartGroup, ...] = (), com
     return build
 
 
-def _add(out: OutputSet, sh: "Sheet", fmt: str, rel: str, data: bytes, **meta) -> None:
+def _add(out: OutputSet, sh: Sheet, fmt: str, rel: str, data: bytes, **meta: Any) -> None:
     sh.files[fmt] = rel
-    out.add(rel, data, format="pdf" if fmt == "tiled" else fmt, **({"kind": "tiled"} if fmt == "tiled" else {}),
-            **meta)
+    kind: dict[str, Any] = {"kind": "tiled"} if fmt == "tiled" else {}
+    out.add(rel, data, format="pdf" if fmt == "tiled" else fmt, **kind, **meta)
 
 
 def _summary(build: Build) -> dict:

@@ -15,7 +15,8 @@ import textwrap
 
 from .. import __version__
 from ..errors import SpecError
-from ..formats.layers import CUT_ORDER, Operation, profile as get_profile
+from ..formats.layers import CUT_ORDER, Operation
+from ..formats.layers import profile as get_profile
 from ..pattern.layout import CLASSES, PRINTED_SIDE_NOTE, CreasePattern
 
 CLASS_TEXT = {

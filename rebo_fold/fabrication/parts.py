@@ -13,14 +13,16 @@ registering a provider ``provider(entry, material, context) -> PartGroup``
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from types import MappingProxyType
-from typing import Any, Callable, Mapping
+from typing import Any
 
 from ..errors import SpecError
 from ..formats.drawing import Drawing, DrawOptions
-from ..formats.layers import Operation, Profile, profile as get_profile
+from ..formats.layers import Operation, Profile
+from ..formats.layers import profile as get_profile
 from .project import Machine, Material, OutputOptions, PartEntry, Project, check_name, rekey
 
 

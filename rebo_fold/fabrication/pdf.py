@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import functools
 import io
-from typing import Iterable
+from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
@@ -101,7 +102,7 @@ def scale_bar(ax, x_right: float, y: float, length: float = 100.0, height: float
     from matplotlib.patches import Rectangle
 
     x0 = x_right - length
-    for i in range(int(round(length / 10.0))):
+    for i in range(round(length / 10.0)):
         ax.add_patch(Rectangle((x0 + 10 * i, y), 10.0, height, facecolor="black" if i % 2 == 0 else "white",
                                edgecolor="black", linewidth=0.15 * PT))
     fs = text_height * PT
@@ -245,7 +246,8 @@ def true_size_pdf(drawing: Drawing, margin: float) -> bytes:
     return figures_to_pdf([true_size_figure(drawing, margin)])
 
 
-def tiled_pdf(drawing: Drawing, paper, overlap: float, printer_margin: float, sheet_name: str) -> tuple[bytes, list[Tile]]:
+def tiled_pdf(drawing: Drawing, paper: Any, overlap: float, printer_margin: float,
+              sheet_name: str) -> tuple[bytes, list[Tile]]:
     tiles = tile_grid(drawing.width, drawing.height, paper, overlap, printer_margin)
     figs = (tile_figure(drawing, t, tiles, overlap, sheet_name) for t in tiles)
     return figures_to_pdf(figs), tiles

@@ -38,10 +38,11 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import Any
 
 from ..errors import SpecError
 from .beds import BEDS, PAPERS, Size, parse_size
@@ -274,7 +275,7 @@ class Project:
         w, h = min(w, bed.width), min(h, bed.height)
         return Size(f"{w:g}x{h:g}mm", w, h, f"{material} sheet on {bed.name}")
 
-    def with_changes(self, **changes: Any) -> "Project":
+    def with_changes(self, **changes: Any) -> Project:
         return replace(self, **changes)
 
 

@@ -37,7 +37,7 @@ class SheetInfo:
 
 def place_points(points: np.ndarray, part: Part, at: Placement) -> np.ndarray:
     """Part coordinates -> sheet coordinates (turn 90 degrees counter-clockwise if placed so)."""
-    x0, y0, x1, y1 = part.footprint
+    x0, y0, _x1, y1 = part.footprint
     local = points - (x0, y0)
     if at.rotated:
         local = np.column_stack([(y1 - y0) - local[:, 1], local[:, 0]])

@@ -65,9 +65,10 @@ def tile_grid(width: float, height: float, paper: Size, overlap: float = 10.0,
         cols, rows = _count(width, cw, overlap), _count(height, ch, overlap)
         if best is None or cols * rows < best[0]:
             best = (cols * rows, pw, ph, cw, ch, cols, rows)
+    assert best is not None                  # the loop above always sets it
     _, pw, ph, cw, ch, cols, rows = best
     page = Size(paper.name if pw == paper.width else f"{paper.name}-landscape", pw, ph, paper.description)
-    tiles = []
+    tiles: list[Tile] = []
     for r in range(rows):
         for c in range(cols):
             x0 = c * (cw - overlap)

@@ -21,7 +21,8 @@ from ..errors import SpecError
 from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern
 from ..tolerances import TOL
 from . import arcs
-from .layers import CUT_ORDER, Operation, Profile, profile as get_profile
+from .layers import CUT_ORDER, Operation, Profile
+from .layers import profile as get_profile
 
 if TYPE_CHECKING:
     from ..assembly.plates import PlateLayout
@@ -382,7 +383,7 @@ def build_drawing(pat: CreasePattern, profile: str | Profile = "laser",
     )
 
 
-def plate_drawing(layout: "PlateLayout", margin: float = 5.0, kerf: float = 0.0,
+def plate_drawing(layout: PlateLayout, margin: float = 5.0, kerf: float = 0.0,
                   engrave_text: bool = True) -> Drawing:
     """One of the juggler's plates, seen from above, its outline's box ``margin`` mm from the
     lower-left corner; kerf/2 applied to the cuts (holes and slots shrink, the outline grows).

@@ -30,7 +30,8 @@ from ezdxf.tools import juliandate
 
 from ..tolerances import TOL
 from .drawing import Circle, Drawing, DrawOptions, build_drawing
-from .layers import CUT_ORDER, Profile, profile as get_profile
+from .layers import CUT_ORDER, Profile
+from .layers import profile as get_profile
 
 FIXED_DATE = juliandate(datetime(2000, 1, 1, 0, 0))     # what ezdxf writes in its reproducible mode
 DATE_VARS = ("$TDCREATE", "$TDUCREATE", "$TDUPDATE", "$TDUUPDATE")

@@ -11,13 +11,13 @@ makes a variant).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 from types import MappingProxyType
-from typing import Mapping
 
 
-class Operation(str, Enum):
+class Operation(StrEnum):
     LABEL = "label"
     MOUNTAIN = "mountain"
     VALLEY = "valley"

@@ -9,7 +9,8 @@ import io
 from typing import Any
 
 from .drawing import Drawing, DrawOptions, build_drawing
-from .layers import Operation, profile as get_profile
+from .layers import Operation
+from .layers import profile as get_profile
 
 PREVIEW_COLOURS = {Operation.CUT: "#000000", Operation.MOUNTAIN: "#d62728", Operation.VALLEY: "#1f5fd6",
                    Operation.GLUE: "#ff8c00", Operation.LABEL: "#444444"}

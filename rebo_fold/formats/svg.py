@@ -17,7 +17,8 @@ import svgwrite
 from ..tolerances import TOL
 from . import arcs
 from .drawing import Circle, Drawing, DrawOptions, Item, Path2D, build_drawing
-from .layers import CUT_ORDER, Operation, Profile, profile as get_profile
+from .layers import CUT_ORDER, Operation, Profile
+from .layers import profile as get_profile
 
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 

@@ -100,6 +100,7 @@ def robot(spec: Any, *, preview: bool = True, options: Any = None,
     require(checks)                                   # refuse a robot that cannot be built
     out = OutputSet("robot")
     files: dict[str, str] = {}
+    meta: dict[str, Any]
     opts = options or DrawOptions()
 
     say("springs")

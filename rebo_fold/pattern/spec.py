@@ -102,12 +102,12 @@ class ReboSpec:
 
     # -- validation --------------------------------------------------------
     def __post_init__(self) -> None:
+        defaults: dict[str, Any] = {f.name: f.default for f in dataclasses.fields(self)}
         for name, (lo, hi) in WHOLE_LIMITS.items():
-            default = next(f.default for f in dataclasses.fields(self) if f.name == name)
-            object.__setattr__(self, name, whole(getattr(self, name), name, lo, hi, example=default))
-        for name, (lo, hi) in LIMITS.items():
-            default = next(f.default for f in dataclasses.fields(self) if f.name == name)
-            value = number(getattr(self, name), name, lo, hi, unit=UNITS.get(name, "mm"), example=default)
+            object.__setattr__(self, name, whole(getattr(self, name), name, lo, hi, example=int(defaults[name])))
+        for name, (flo, fhi) in LIMITS.items():
+            value = number(getattr(self, name), name, flo, fhi, unit=UNITS.get(name, "mm"),
+                           example=float(defaults[name]))
             object.__setattr__(self, name, value)
         try:
             object.__setattr__(self, "theta_rule", ThetaRule(self.theta_rule))
@@ -126,13 +126,13 @@ class ReboSpec:
                             f"tuck <= {_fmt(self.base_side)}")
         self._check_folds()
         geo = self.geometry
-        lo, limit = LIMITS["glue_tab"][0], geo.glue_tab_limit
-        if limit < lo:
+        narrowest, limit = LIMITS["glue_tab"][0], geo.glue_tab_limit
+        if limit < narrowest:
             raise SpecError("glue_tab", f"has no room: a tab that crosses no diagonal crease can be at most "
-                            f"{_fmt(limit)} mm wide, under the {_fmt(lo)} mm that holds tape",
-                            f"base_side >= {_fmt(self.base_side + lo - limit)}")
+                            f"{_fmt(limit)} mm wide, under the {_fmt(narrowest)} mm that holds tape",
+                            f"base_side >= {_fmt(self.base_side + narrowest - limit)}")
         if self.glue_tab > limit:
-            raise SpecError("glue_tab", f"= {_fmt(self.glue_tab)} mm must be in [{_fmt(lo)}, {_fmt(limit)}] "
+            raise SpecError("glue_tab", f"= {_fmt(self.glue_tab)} mm must be in [{_fmt(narrowest)}, {_fmt(limit)}] "
                             "so that no diagonal crease crosses the tab", f"glue_tab = {_fmt(min(6.0, limit))}")
 
     @property

@@ -27,8 +27,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -36,9 +37,9 @@ from ..errors import SpecError
 from ..pattern.double import DoubleSpec, clearance, required_clearance
 from ..pattern.geometry import smallest_feasible_beta
 from ..pattern.spec import BUCKLING_WARN_DEG, MIN_FEATURE, ReboSpec
+from ..tolerances import TOL
 from .curve import force_stroke
 from .model import PAPER_LAW, REFUSED, StiffnessModel, predict
-from ..tolerances import TOL
 
 TOLERANCE = 0.02         # relative error still counted as reaching the target
 FIT_ALLOWANCE = 0.2      # mm beyond the required clearance, for hand folding; the paper's 19-in-20 mm pair passes
@@ -50,7 +51,7 @@ class TargetOutOfReach(SpecError):
     """No design within tolerance; ``reachable`` lists the (lo, hi) N/m ranges, ``nearest`` designs."""
 
     def __init__(self, message: str, feasible: str, reachable: dict[str, tuple[float, float] | None],
-                 nearest: list["Design"]):
+                 nearest: list[Design]):
         super().__init__("stiffness", message, feasible)
         self.reachable = reachable
         self.nearest = nearest
@@ -328,7 +329,7 @@ class _Builder:
             return None
 
 
-def _edge(builder: "_Builder", fixed: float, lo: float, hi: float, outer_fixed: bool) -> Design | None:
+def _edge(builder: _Builder, fixed: float, lo: float, hi: float, outer_fixed: bool) -> Design | None:
     """Along the nesting edge: with one angle fixed, the pair with the other angle (0.01 deg steps)
     as small (inner fixed: the softest outer that nests) or as large (outer fixed) as nesting allows."""
     def make(c: int) -> Design | None:
@@ -347,7 +348,7 @@ def _edge(builder: "_Builder", fixed: float, lo: float, hi: float, outer_fixed: 
     return make(good)
 
 
-def _reachable(kinds: set[str], builder: "_Builder", lo_single: float, lo_inner: float,
+def _reachable(kinds: set[str], builder: _Builder, lo_single: float, lo_inner: float,
                hi: float) -> tuple[dict[str, tuple[float, float] | None], list[Design]]:
     """The lowest and highest K (N/m) that can be built per kind, and the designs at those ends.
     Singles span [K(lo), K(hi)]; pairs are bounded along the nesting edge (softest: inner at its
@@ -422,7 +423,8 @@ def _check_size_limits(tmpl: ReboSpec, limits: DesignLimits, model) -> None:
     d_min = 2.0 * tmpl.geometry.outer_radius
     if limits.max_diameter is not None and limits.max_diameter < d_min:
         raise SpecError("max_diameter", f"= {limits.max_diameter:g} mm is below the {d_min:.1f} mm across the "
-                        f"fin tips of the geometry model '{model.name}' covers", f"max_diameter >= {math.ceil(d_min * 10) / 10:.1f}")
+                        f"fin tips of the geometry model '{model.name}' covers",
+                        f"max_diameter >= {math.ceil(d_min * 10) / 10:.1f}")
     if limits.min_stroke is not None:
         curve = force_stroke(tmpl, model, stiffness=100.0)     # the stroke does not depend on K
         if curve.usable_stroke < limits.min_stroke:

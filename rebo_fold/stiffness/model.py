@@ -39,8 +39,9 @@ A physics model (bar-and-hinge) or any other model plugs in by providing
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -197,7 +198,8 @@ class LinearBetaLaw:
         return (stiffness * scale - self.intercept) / self.slope
 
     def describe(self) -> dict[str, Any]:
-        return {"name": self.name, "law": f"K = {self.slope:.4f} * beta_deg {'-' if self.intercept < 0 else '+'} {abs(self.intercept):.4f} N/m",
+        sign = "-" if self.intercept < 0 else "+"
+        return {"name": self.name, "law": f"K = {self.slope:.4f} * beta_deg {sign} {abs(self.intercept):.4f} N/m",
                 "r_squared": self.r_squared, "beta_range_deg": list(self.domain.beta_range),
                 "reference": self.domain.reference, "material": self.domain.material, "source": self.source}
 
