@@ -121,15 +121,15 @@ def test_trajectory_waypoints(tmp_path):
 
 
 @pytest.mark.parametrize("args,words", [
-    (("trajectory", "circle", "--radius", "40"), ("radius", "try radius ≤")),
+    (("trajectory", "circle", "--radius", "40"), ("--radius: ", "try --radius ≤")),
     (("trajectory", "spiral"), ("KIND", "circle or waypoints")),
     (("trajectory", "circle", "--plane", "oblique"), ("--plane",)),
     (("trajectory", "circle", "--center", "1,2"), ("--center",)),
     (("trajectory", "waypoints"), ("--waypoints", "required")),
-    (("workspace", "--l-min", "90"), ("l_min", "l_max = 88")),
+    (("workspace", "--l-min", "90"), ("--l-min: ", "l_max = 88", "try --l-min 66")),
     (("workspace", "--torque-limit", "0.2", "--l-min", "70"), ("--torque-limit",)),
     (("juggle", "--ball", "tennis"), ("ball", "shot-1kg")),
-    (("juggle", "--precompression", "30"), ("precompression", "22")),
+    (("juggle", "--precompression", "30"), ("--precompression: ", "22")),
     (("juggle", "--separation", "sticky"), ("--separation",)),
     (("juggle", "--restitution", "1.5"), ("restitution",)),
     (("juggle", "--precompression", "1", "--ball", "shot-1.4kg"), ("precompression", "too small")),

@@ -43,15 +43,15 @@ def test_stacked_springs_combine_in_series():
 
 
 @pytest.mark.parametrize("args,parameter", [
-    (["stiffness", "--cone-angle", "50"], "cone_angle"),
-    (["stiffness", "--sides", "8", "--cone-angle", "40"], "n_sides"),
-    (["stiffness", "--thickness", "0.4"], "thickness"),
-    (["stiffness", "--springs", "0"], "--springs"),
-    (["design", "--stiffness", "5000"], "stiffness"),
-    (["design", "--stiffness", "-3"], "stiffness"),
-    (["design", "--stiffness", "900", "--max-cone-angle", "60"], "max_cone_angle"),
-    (["design", "--stiffness", "900", "--kind", "triple"], "--kind"),
-    (["design", "--stiffness", "900", "--pick", "99"], "pick"),
+    (["stiffness", "--cone-angle", "50"], "--cone-angle: "),
+    (["stiffness", "--sides", "8", "--cone-angle", "40"], "--sides (n_sides): "),
+    (["stiffness", "--thickness", "0.4"], "--thickness: "),
+    (["stiffness", "--springs", "0"], "--springs: "),
+    (["design", "--stiffness", "5000"], "--stiffness: "),
+    (["design", "--stiffness", "-3"], "--stiffness: "),
+    (["design", "--stiffness", "900", "--max-cone-angle", "60"], "--max-cone-angle: "),
+    (["design", "--stiffness", "900", "--kind", "triple"], "--kind: "),
+    (["design", "--stiffness", "900", "--pick", "99"], "--pick: "),
 ])
 def test_bad_input_is_one_line_on_stderr_and_exit_2(args, parameter):
     res = run(*args)

@@ -42,7 +42,14 @@ class UserError(Exception):
 
 
 class _ReboGroup(TyperGroup):
-    """Turns every user error into one line on stderr and exit code 2."""
+    """Turns every user error into one line on stderr and exit code 2 (1 for environment faults)."""
+
+    _command: Any = None
+
+    def resolve_command(self, ctx, args):  # type: ignore[no-untyped-def]
+        name, cmd, rest = super().resolve_command(ctx, args)
+        self._command = cmd                 # the command being run: its flags name the refusals
+        return name, cmd, rest
 
     def invoke(self, ctx):
         try:
@@ -52,28 +59,26 @@ class _ReboGroup(TyperGroup):
         BadParameter, UsageError = exceptions.BadParameter, exceptions.UsageError
 
         from ..outputs.write import OutputError
+        from .errors import bad_parameter, in_flag_terms, os_error
 
         try:
             return super().invoke(ctx)
-        except (SpecError, UserError, OutputError, FileExistsError) as exc:
+        except SpecError as exc:
+            typer.echo(f"rebo: error: {in_flag_terms(exc, self._command)}", err=True)
+            raise typer.Exit(2) from None
+        except (UserError, OutputError, FileExistsError) as exc:
             typer.echo(f"rebo: error: {exc}", err=True)
             raise typer.Exit(2) from None
         except BadParameter as exc:        # typer's parsing of one flag: name the flag first, as ours do
-            typer.echo(f"rebo: error: {_bad_parameter(exc)}".replace("\n", " "), err=True)
+            typer.echo(f"rebo: error: {bad_parameter(exc)}".replace("\n", " "), err=True)
             raise typer.Exit(2) from None
         except UsageError as exc:          # typer's own parsing: keep it to one line too
             typer.echo(f"rebo: error: {exc.format_message()}".replace("\n", " "), err=True)
             raise typer.Exit(2) from None
-
-
-def _bad_parameter(exc) -> str:
-    """``--kind: 'triple' is not one of 'single', 'double', 'both'`` (the flag, then what is wrong)."""
-    param = exc.param
-    names = getattr(param, "opts", None) or []
-    hint = names[0] if names else (exc.param_hint if isinstance(exc.param_hint, str) else
-                                   param.human_readable_name if param is not None else "value")
-    message = str(exc.message).removeprefix("Value error, ").rstrip(".")
-    return f"{hint}: {message}"
+        except OSError as exc:             # the file system said no: permission, disk full, a file in the way
+            line, code = os_error(exc)
+            typer.echo(f"rebo: error: {line}", err=True)
+            raise typer.Exit(code) from None
 
 
 app = typer.Typer(

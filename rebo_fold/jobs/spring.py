@@ -9,15 +9,14 @@ from ..choices import DesignKind
 from ..errors import SpecError
 from ..outputs import JobResult, OutputSet
 from ..units import STIFFNESS_UNITS
+from ..validate import whole
 from .inputs import Design, spec_warnings
 
 MAX_COUNT = 1000        # springs in parallel or in series: beyond this it is not a robot
 
 
-def _count(value: int, flag: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= MAX_COUNT:
-        raise SpecError(flag, f"= {value} must be a whole number from 1 to {MAX_COUNT}", f"{flag} 3")
-    return value
+def _count(value: int, name: str) -> int:
+    return whole(value, name, 1, MAX_COUNT, example=3)
 
 
 def _model_or_law(model: Any) -> Any:
@@ -51,7 +50,7 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     from ..stiffness.model import predict
     from ..stiffness.stress import stress_strain
 
-    springs, stacked = _count(springs, "--springs"), _count(stacked, "--stacked")
+    springs, stacked = _count(springs, "springs"), _count(stacked, "stacked")
     model = _model_or_law(model)
     pred = predict(design, model)
     curve = force_stroke(design, model, stiffness=pred.stiffness,

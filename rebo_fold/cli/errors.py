@@ -1,0 +1,70 @@
+"""How the CLI words a refusal: one line, naming the flag the user typed.
+
+Jobs and kernels name the value they check by its field (``cone_angle``), the
+way a TOML file or the server names it; here that becomes the command's flag
+(``--cone-angle``), in the message and in the value it suggests.  Exit codes:
+2 for anything the user can fix by changing the command, 1 for faults of the
+environment (permission denied, disk full).
+"""
+
+from __future__ import annotations
+
+import errno
+import re
+from typing import Any
+
+from ..errors import SpecError
+
+# field -> the option name, where the flag is not the field with dashes
+ALIASES = {"n_sides": "sides", "n_layers": "layers", "spring_stiffness": "stiffness", "perforation": "perforate",
+           "tolerance_percent": "tolerance", "target": "stiffness", "min_stroke": "stroke"}
+ENVIRONMENT_FAULTS = (errno.EACCES, errno.EPERM, errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EIO)
+
+
+def flags_of(command: Any) -> dict[str, str]:
+    """Field name -> flag, for every long option of a click command."""
+    out: dict[str, str] = {}
+    for param in getattr(command, "params", []):
+        for opt in getattr(param, "opts", []):
+            if opt.startswith("--"):
+                out[opt[2:].replace("-", "_")] = opt
+    for field, name in ALIASES.items():
+        if name in out and field not in out:
+            out[field] = out[name]
+    return out
+
+
+def in_flag_terms(exc: SpecError, command: Any) -> SpecError:
+    """The same refusal, naming ``command``'s flag instead of the field (and the field, if it differs)."""
+    flags = flags_of(command)
+    flag = flags.get(exc.parameter)
+    if flag is None:
+        return exc
+    text = str(exc)[len(exc.parameter) + 2:]
+    if exc.feasible and text.endswith(f"; try {exc.feasible}"):
+        text = text[: -len(f"; try {exc.feasible}")]
+    shown = flag if flag[2:].replace("-", "_") == exc.parameter else f"{flag} ({exc.parameter})"
+    feasible = exc.feasible
+    if feasible:
+        for field, f in sorted(flags.items(), key=lambda kv: -len(kv[0])):
+            feasible = re.sub(rf"(?<![\w.-]){re.escape(field)}(\s*=\s*|\s+)(?=[-\d\[(])", f"{f} ", feasible)
+            feasible = re.sub(rf"(?<![\w.-]){re.escape(field)}(?=\s*(>=|<=|<|>|≤|≥))", f, feasible)
+    return SpecError(shown, text, feasible)
+
+
+def bad_parameter(exc: Any) -> str:
+    """``--kind: 'triple' is not one of 'single', 'double', 'both'`` (the flag, then what is wrong)."""
+    param = exc.param
+    names = getattr(param, "opts", None) or []
+    hint = names[0] if names else (exc.param_hint if isinstance(exc.param_hint, str) else
+                                   param.human_readable_name if param is not None else "value")
+    message = str(exc.message).removeprefix("Value error, ").rstrip(".")
+    return f"{hint}: {message}"
+
+
+def os_error(exc: OSError) -> tuple[str, int]:
+    """One line and the exit code for a file-system error (1: the environment's fault, 2: the command's)."""
+    where = f" {exc.filename}" if exc.filename else ""
+    reason = exc.strerror or str(exc)
+    code = 1 if exc.errno in ENVIRONMENT_FAULTS else 2
+    return f"cannot write{where}: {reason}", code
