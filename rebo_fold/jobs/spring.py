@@ -6,7 +6,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..choices import DesignKind
-from ..errors import SpecError
 from ..outputs import JobResult, OutputSet
 from ..units import STIFFNESS_UNITS
 from ..validate import whole
