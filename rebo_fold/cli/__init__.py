@@ -46,7 +46,7 @@ class _ReboGroup(TyperGroup):
 
     _command: Any = None
 
-    def resolve_command(self, ctx, args):  # type: ignore[no-untyped-def]
+    def resolve_command(self, ctx: Any, args: Any) -> Any:
         name, cmd, rest = super().resolve_command(ctx, args)
         self._command = cmd                 # the command being run: its flags name the refusals
         return name, cmd, rest
