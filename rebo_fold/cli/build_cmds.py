@@ -47,7 +47,7 @@ def build(
     paper: Annotated[Optional[str], typer.Option("--paper", help="Paper of the tiled PDF: a4 or letter.")] = None,
     overlap: Annotated[Optional[float], typer.Option("--overlap", help="Overlap of tiled pages, mm.")] = None,
     fmt: Annotated[Optional[str], typer.Option("--format", help="Comma list of svg,dxf,pdf,tiled,png.")] = None,
-    out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("build"),
+    out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("out/build"),
     force: ForceOpt = False,
     zip_: Annotated[bool, typer.Option("--zip", help="Also write one .zip of the whole bundle.")] = False,
 ) -> None:

@@ -46,7 +46,7 @@ def fold_command(
     part: PartOpt = Part.BOTH,
     fmt: Annotated[str, typer.Option("--format", help="Comma list of " + ",".join(names(FoldFormat)) + ".")]
         = ",".join(names(FoldFormat)),
-    out: OutOpt = Path("build"),
+    out: OutOpt = Path("out/fold"),
     force: ForceOpt = False,
     preview: Annotated[bool, typer.Option("--preview/--no-preview", help="Write a PNG preview per part.")] = True,
     solid: Annotated[bool, typer.Option("--solid/--no-solid", help="Also write the thickened, printable solid.")]
@@ -84,7 +84,7 @@ def preview_command(
     part: PartOpt = Part.BOTH,
     views: Annotated[str, typer.Option("--views", help="Comma list of " + ",".join(names(View)) + ".")]
         = ",".join(names(View)),
-    out: OutOpt = Path("build"),
+    out: OutOpt = Path("out/preview"),
     force: ForceOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
     """A quick PNG look at the folded rest state of any design (one image, both layers if double)."""

@@ -80,7 +80,7 @@ def pattern(
     part: Annotated[Part, typer.Option("--part", help="Which layers.")] = Part.BOTH,
     fmt: Annotated[str, typer.Option("--format", help="Comma list of svg,dxf,fold,png.")] = "svg,dxf,fold",
     profile: Annotated[Profile, typer.Option("--profile", help="Colour/line profile of SVG and DXF.")] = Profile.LASER,
-    out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("build"),
+    out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("out/pattern"),
     force: ForceOpt = False,
     preview: Annotated[bool, typer.Option("--preview", help="Also write a PNG preview per part.")] = False,
     perforate: Annotated[Optional[str], typer.Option("--perforate", help="Perforated scores CUT/BRIDGE mm, e.g. 2/1.")]

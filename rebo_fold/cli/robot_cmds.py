@@ -48,7 +48,7 @@ def robot(
     bore: Annotated[Optional[float], _opt("--bore", "Pulley shaft bore Ø, mm [6.2].")] = None,
     kerf: Annotated[Optional[float], _opt("--kerf", "Laser kerf for the plates, mm [0].")] = None,
     preview: Annotated[bool, _opt("--preview/--no-preview", "Write the assembly GLB and PNG.")] = True,
-    out: Annotated[Path, _opt("--out", "Output folder.", file_okay=False)] = Path("build/robot"),
+    out: Annotated[Path, _opt("--out", "Output folder.", file_okay=False)] = Path("out/robot"),
     force: ForceOpt = False,
 ) -> None:
     """Write the juggler's springs (with tabs), plates, pulley, BOM and assembly preview, plus a manifest."""
