@@ -69,7 +69,7 @@ def test_other_files_in_the_folder_stay_without_force(tmp_path):
 def test_a_file_in_the_way_is_refused_before_anything(tmp_path):
     (tmp_path / "afile").write_text("x")
     for target in (tmp_path / "afile", tmp_path / "afile" / "sub"):
-        with pytest.raises(OutputError, match="is a file|not a folder"):
+        with pytest.raises(OutputError, match=r"is a file|not a folder"):
             write_result(_result("x"), target)
     assert _hidden(tmp_path) == [] and (tmp_path / "afile").read_text() == "x"
 
