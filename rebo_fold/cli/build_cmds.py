@@ -9,6 +9,7 @@ import typer
 
 from . import app
 from .spec_options import (
+    AllowLargeOpt,
     BaseSideOpt,
     ConeAngleOpt,
     ForceOpt,
@@ -21,6 +22,7 @@ from .spec_options import (
     ThetaRuleOpt,
     ThicknessOpt,
     TuckOpt,
+    out_folder,
     print_files,
     say,
     write_bundle,
@@ -50,6 +52,7 @@ def build(
     out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("out/build"),
     force: ForceOpt = False,
     zip_: Annotated[bool, typer.Option("--zip", help="Also write one .zip of the whole bundle.")] = False,
+    allow_large: AllowLargeOpt = False,
 ) -> None:
     """Nest every part on the cutter's sheets and write SVG, DXF, true-size and tiled PDFs, a job sheet
     and a manifest (mm)."""
@@ -57,13 +60,14 @@ def build(
     from ..jobs.fabricate import project_from
     from ..jobs.inputs import overrides
 
+    out_folder(out)
     project = project_from(project_file, preset=preset, spec_file=spec, count=count, bed=bed, profile=profile,
                            kerf=kerf, perforate=perforate, margin=margin, gap=gap, paper=paper, overlap=overlap,
                            formats=fmt, zip=zip_,
                            changes=overrides(n_sides=sides, n_layers=layers, layer_height=layer_height,
                                              cone_angle=cone_angle, base_side=base_side, tuck=tuck,
                                              theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
-    result = jobs.build(project, progress=lambda msg: say(f"build: {msg}"))
+    result = jobs.build(project, progress=lambda msg: say(f"build: {msg}"), allow_large=allow_large)
     print_files(result, out, write_bundle(result, out, force), "format")
     for row in result.report["summary"]:
         w, h = row["sheet_mm"]

@@ -25,6 +25,7 @@ from .spec_options import (
     TuckOpt,
     design,
     echo_json,
+    out_folder,
     print_files,
     say,
     warn,
@@ -61,6 +62,7 @@ def fold_command(
     from ..jobs.inputs import choice_list
 
     formats = choice_list(fmt, FoldFormat, "--format")
+    out_folder(out)
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
     result = jobs.fold(chosen, part=part, formats=formats, solid=solid, caps=caps, preview=preview,
@@ -92,6 +94,7 @@ def preview_command(
     from ..jobs.inputs import choice_list
 
     chosen_views = choice_list(views, View, "--views")
+    out_folder(out)
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
     result = jobs.preview(chosen, part=part, views=chosen_views, stem=preset or "rebo", allow_large=allow_large)

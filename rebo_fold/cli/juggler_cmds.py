@@ -14,7 +14,7 @@ import typer
 from ..choices import Ball, Plane, Separation, TrajectoryKind
 from ..errors import SpecError
 from . import app
-from .spec_options import ForceOpt, JsonOpt, echo_json, say
+from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, echo_json, say
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..outputs import JobResult
@@ -48,8 +48,10 @@ def _read_text(path: Path | None, flag: str) -> str | None:
 
 def _check(singles: dict[str, Path | None], out: Path | None, force: bool) -> None:
     """Refuse every single output file (name, folder, existing) before any work is done."""
-    from ..outputs import check_file
+    from ..outputs import check_file, check_folder
 
+    if out is not None:
+        check_folder(out)
     for role, path in singles.items():
         if path is not None:
             check_file(path, force, SUFFIXES[role], f"--{role}")
@@ -89,7 +91,7 @@ def workspace(
     plot: PlotOpt = None, csv: Annotated[Optional[Path], typer.Option(
         "--csv", help="Write the open-loop boundary test (12 edges: lengths, points, motor angles).",
         dir_okay=False)] = None,
-    out: OutOpt = None, force: ForceOpt = False, as_json: JsonOpt = False,
+    out: OutOpt = None, force: ForceOpt = False, as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
     """Workspace volume (quadrature and mesh), convex hull, bounding box; draw and export it."""
     from .. import jobs
@@ -100,7 +102,7 @@ def workspace(
     _check(singles, out, force)
     result = jobs.workspace(params, order=order, mesh_resolution=mesh_resolution, plot=plot is not None,
                             mesh=WorkspaceMesh(mesh.suffix.lower().lstrip(".")) if mesh else None,
-                            csv=csv is not None, bundle=out is not None)
+                            csv=csv is not None, bundle=out is not None, allow_large=allow_large)
     _write(result, singles, out, force)
     if as_json:
         echo_json(result.report)
@@ -147,7 +149,7 @@ def trajectory(
     d: DOpt = 35.0, l_max: LMaxOpt = 88.0, l_min: LMinOpt = None, pulley_radius: PulleyOpt = 10.0,
     stiffness: StiffOpt = 1035.0, torque_limit: TorqueOpt = None,
     csv: CsvOpt = None, plot: PlotOpt = None, out: OutOpt = None, force: ForceOpt = False,
-    as_json: JsonOpt = False,
+    as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
     """Plan a circle or a waypoint path, check it is reachable, write motor-angle commands."""
     from .. import jobs
@@ -162,7 +164,7 @@ def trajectory(
                              period=period, cycles=cycles, rate=rate,
                              waypoints_csv=_read_text(waypoints, "--waypoints"), speed=speed,
                              measured_csv=_read_text(measured, "--measured"), plot=plot is not None,
-                             csv=csv is not None, bundle=out is not None)
+                             csv=csv is not None, bundle=out is not None, allow_large=allow_large)
     _write(result, singles, out, force)
     if as_json:
         echo_json(result.report)
@@ -216,7 +218,7 @@ def juggle(
     d: DOpt = 35.0, l_max: LMaxOpt = 88.0, l_min: LMinOpt = None, pulley_radius: PulleyOpt = 10.0,
     stiffness: StiffOpt = 1035.0, torque_limit: TorqueOpt = None,
     csv: CsvOpt = None, plot: PlotOpt = None, out: OutOpt = None, force: ForceOpt = False,
-    as_json: JsonOpt = False,
+    as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
     """Simulate the juggler bounce by bounce; steady apex, its stability and basin; plots."""
     from .. import jobs
@@ -228,7 +230,7 @@ def juggle(
                          mass=mass, paddle_mass=paddle_mass, separation=separation, start_apex=start_apex,
                          bounces=bounces, calibrate_csv=_read_text(calibrate, "--calibrate"),
                          fit_restitution=fit_restitution, plot=plot is not None, csv=csv is not None,
-                         bundle=out is not None)
+                         bundle=out is not None, allow_large=allow_large)
     _write(result, singles, out, force)
     if as_json:
         echo_json(result.report)

@@ -26,6 +26,7 @@ from .spec_options import (
     TuckOpt,
     design,
     echo_json,
+    out_folder,
     print_files,
     say,
     warn,
@@ -98,6 +99,7 @@ def pattern(
     from ..jobs.flat import drawing_options
     from ..jobs.inputs import choice_list, cut_bridge
 
+    out_folder(out)
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
     formats = choice_list(fmt, PatternFormat, "--format") + ([PatternFormat.PNG] if preview else [])

@@ -9,7 +9,7 @@ import typer
 
 from ..errors import SpecError
 from . import app
-from .spec_options import ForceOpt, print_files, say, write_bundle
+from .spec_options import ForceOpt, out_folder, print_files, say, write_bundle
 
 
 def _opt(flag: str, text: str, **kw: Any):
@@ -56,6 +56,7 @@ def robot(
     from ..jobs.hardware import FLAG_TARGETS, in_flag_terms, robot_spec, summary
 
     flags = {k: v for k, v in locals().items() if k in FLAG_TARGETS or k == "motor_torque"}
+    out_folder(out)
     try:
         result = jobs.robot(robot_spec(spec, flags), preview=preview, progress=say)
     except SpecError as exc:

@@ -35,6 +35,14 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON instead of a t
 AllowLargeOpt = Annotated[bool, typer.Option("--allow-large", help="Run work beyond the size bounds (slow).")]
 
 
+def out_folder(out: Path | None) -> None:
+    """Refuse an --out that cannot be made before any work is done."""
+    from ..outputs import check_folder
+
+    if out is not None:
+        check_folder(out)
+
+
 def design(preset: str | None, spec: Path | None, **fields: Any) -> Any:
     """The design from --preset/--spec and the spec flags given (None = not given)."""
     from ..jobs.inputs import overrides, resolve_design

@@ -25,6 +25,7 @@ from .spec_options import (
     TuckOpt,
     design,
     echo_json,
+    out_folder,
     warn,
 )
 
@@ -158,6 +159,7 @@ def design_cmd(
     from ..outputs import check_result, write_result
 
     _check_plot(plot, force)
+    out_folder(out)
     result = jobs.design(stiffness, kind=kind, max_cone_angle=max_cone_angle, max_diameter=max_diameter,
                          stroke=stroke, layers=layers, layer_height=layer_height, thickness=thickness,
                          theta_rule=theta_rule, tolerance_percent=tolerance, grid_step=grid_step, top=top,
@@ -185,7 +187,7 @@ def _betas(d) -> str:
 def _table(result, pick: int) -> str:
     from ..stiffness.design import FIT_ALLOWANCE
 
-    lines = [f"target {result.target:g} N/m, tolerance {result.tolerance:.0%}, model: {result.model}",
+    lines = [f"target {result.target:g} N/m, tolerance {result.tolerance * 100:g}%, model: {result.model}",
              f"{'rank':>4} {'kind':<6} {'beta_o':>7} {'beta_i':>7} {'K N/m':>8} {'error':>7} "
              f"{'clear mm':>9} {'stroke mm':>9} {'energy J':>8} {'margin deg':>10} {'D mm':>6} {'flags':>5}"]
     for i, d in enumerate(result.designs, 1):

@@ -22,12 +22,14 @@ class Bound:
     limit: int
     cost: str            # what the limit costs, e.g. "about 8 s and 35 MB"
     flag: str            # the flag to change
+    remedy: str = ""     # what to change, if not "lower FLAG"
 
     def check(self, count: float, allow_large: bool = False, example: str | None = None) -> None:
         if allow_large or count <= self.limit:
             return
+        remedy = self.remedy or f"lower {self.flag}"
         raise WorkTooLarge(self.flag, f"asks for {count:,.0f} {self.what}, more than the {self.limit:,} this "
-                           f"command does ({self.cost} at the limit); lower {self.flag}, or pass --allow-large "
+                           f"command does ({self.cost} at the limit); {remedy}, or pass --allow-large "
                            "to run it anyway", example)
 
 
@@ -37,6 +39,16 @@ PATTERN_CELLS = Bound("pattern cells (sides x layers, summed over the parts)", 2
 PERFORATION_DASHES = Bound("perforation dashes", 300000, "about 10 s", "--perforate")
 # folded meshes and solids: 24 x 200 takes about 8 s
 FOLD_CELLS = Bound("folded cells (sides x layers, summed over the parts)", 5000, "about 10 s", "--layers")
+# the cutter's sheets: a tiled page takes about 0.08 s; nesting thousands of copies takes long too
+TILED_PAGES = Bound("tiled PDF pages (per sheet of each material)", 150, "about 12 s", "--format",
+                    "use a smaller --bed or larger --paper, or leave tiled out of --format")
+BUILD_PARTS = Bound("part copies to nest", 2000, "about 20 s", "--count")
+# the juggler: 1,000 bounces take about 1.3 s; a 200 x 200 mesh per face about 4 s; CSV rows cost 110 bytes
+JUGGLE_BOUNCES = Bound("bounces", 10000, "about 15 s", "--bounces")
+WORKSPACE_CELLS = Bound("workspace mesh cells (6 faces x resolution^2)", 6 * 200 ** 2, "about 4 s",
+                        "--mesh-resolution")
+TRAJECTORY_SAMPLES = Bound("trajectory samples (duration x rate)", 200000, "about 2 s and 25 MB of CSV",
+                           "--rate")
 
 
 def cells(design) -> int:

@@ -9,6 +9,7 @@ from typing import Any
 
 from ..errors import SpecError
 from ..outputs import JobResult
+from . import bounds
 from .inputs import cut_bridge, resolve_design
 
 
@@ -37,8 +38,9 @@ def project_from(project_file: Path | None = None, *, preset: str | None = None,
 
     changes = changes or {}
     if project_file is not None:
-        if preset or spec_file or changes or count != 1:
-            given = "--preset" if preset else "--spec" if spec_file else "--count" if count != 1 else "spec flags"
+        if preset is not None or spec_file is not None or changes or count != 1:
+            given = ("preset" if preset is not None else "spec" if spec_file is not None else "count" if count != 1
+                     else "spec flags")
             raise SpecError(given, "cannot be combined with a project file", "put the part in the project's [[parts]]")
         project = load_project(project_file)
     else:
@@ -57,10 +59,28 @@ def project_from(project_file: Path | None = None, *, preset: str | None = None,
         raise SpecError(exc.parameter, str(exc)[len(exc.parameter) + 2:]) from None
 
 
-def build(project: Any, progress: Callable[[str], None] | None = None) -> JobResult[Any]:
+def check_work(project: Any, allow_large: bool = False) -> None:
+    """Refuse a build whose tiled PDFs or nesting would not finish in reasonable time (see ``bounds``)."""
+    from ..fabrication.tiles import tile_grid
+
+    copies = sum(p.count for p in project.parts)
+    bounds.BUILD_PARTS.check(copies, allow_large)
+    out = project.output
+    if "tiled" in out.formats:
+        used = {p.material for p in project.parts}
+        pages = 0
+        for material in used:
+            size = project.sheet_size(material)
+            pages += len(tile_grid(size.width, size.height, out.tile_paper, out.tile_overlap, out.printer_margin))
+        bounds.TILED_PAGES.check(pages, allow_large)
+
+
+def build(project: Any, progress: Callable[[str], None] | None = None,
+          allow_large: bool = False) -> JobResult[Any]:
     """Resolve, nest, draw and render the whole fabrication job of ``project``."""
     from ..fabrication.bundle import build_bundle
 
+    check_work(project, allow_large)
     built = build_bundle(project, progress=progress)
     materials = []
     for material, layout in built.layouts.items():

@@ -34,7 +34,7 @@ def overrides(**fields: Any) -> dict[str, Any]:
     return {k: v for k, v in fields.items() if v is not None}
 
 
-def read_toml(path: Path, parameter: str = "--spec") -> dict[str, Any]:
+def read_toml(path: Path, parameter: str = "spec") -> dict[str, Any]:
     import tomllib
 
     path = Path(path)
@@ -63,12 +63,12 @@ def resolve_design(preset: str | None = None, spec_file: Path | None = None,
     from ..pattern.presets import preset as get_preset
 
     changes = changes or {}
-    if preset and spec_file:
-        raise SpecError("--preset", "cannot be combined with --spec", "one of them")
-    if spec_file:
+    if preset is not None and spec_file is not None:
+        raise SpecError("preset", "cannot be combined with a spec file", "one of them")
+    if spec_file is not None:
         design = load_spec_file(spec_file)
-    elif preset:
-        design = get_preset(preset)
+    elif preset is not None:
+        design = get_preset(preset)          # an empty name is an unknown preset, not "no preset"
     else:
         return ReboSpec(**changes)
     if isinstance(design, DoubleSpec):

@@ -16,6 +16,8 @@ from ..choices import Ball, Plane, Separation, TrajectoryKind, WorkspaceMesh
 from ..errors import SpecError
 from ..outputs import JobResult, OutputSet
 from ..units import JUGGLER_UNITS
+from ..validate import number, whole
+from . import bounds
 
 
 def juggler_params(d: float = 35.0, l_max: float = 88.0, l_min: float | None = None, pulley_radius: float = 10.0,
@@ -26,7 +28,7 @@ def juggler_params(d: float = 35.0, l_max: float = 88.0, l_min: float | None = N
     common = dict(d=d, l_max=l_max, pulley_radius=pulley_radius, spring_stiffness=stiffness)
     if torque_limit is not None:
         if l_min is not None:
-            raise SpecError("--torque-limit", "cannot be combined with --l-min (it sets l_min)", "one of them")
+            raise SpecError("torque_limit", "cannot be combined with l_min (it sets l_min)", "one of them")
         return JugglerParams.from_torque_limit(torque_limit, **common)
     return JugglerParams(l_min=66.0 if l_min is None else l_min, **common)
 
@@ -45,12 +47,12 @@ class _Files:
 # --------------------------------------------------------------------------- workspace
 
 def workspace(params: Any, *, order: int = 16, mesh_resolution: int = 32, plot: bool = False,
-              mesh: WorkspaceMesh | None = None, csv: bool = False, bundle: bool = False) -> JobResult[Any]:
+              mesh: WorkspaceMesh | None = None, csv: bool = False, bundle: bool = False,
+              allow_large: bool = False) -> JobResult[Any]:
     """Workspace volume (quadrature and mesh), convex hull, bounding box; its picture, solid and boundary test."""
-    if not 1 <= order <= 200:
-        raise SpecError("--order", f"= {order} must be in [1, 200]", "--order 16")
-    if not 2 <= mesh_resolution <= 400:
-        raise SpecError("--mesh-resolution", f"= {mesh_resolution} must be in [2, 400]", "--mesh-resolution 32")
+    order = whole(order, "order", 1, 200, example=16)
+    mesh_resolution = whole(mesh_resolution, "mesh_resolution", 2, 1000, example=32)
+    bounds.WORKSPACE_CELLS.check(6 * mesh_resolution ** 2, allow_large)
     from ..assembly.kinematics import lengths_to_motor_angles
     from ..assembly.workspace import boundary_edges, boundary_mesh, summarize
     from ..formats import render
@@ -93,7 +95,7 @@ def parse_center(text: str | None) -> list[float] | None:
     except ValueError:
         values = []
     if len(values) != 3:
-        raise SpecError("--center", f"= {text!r} must be three numbers x,y,z in mm", "--center 0,0,77")
+        raise SpecError("center", f"= {text!r} must be three numbers x,y,z in mm", "center = 0,0,77")
     return values
 
 
@@ -109,37 +111,51 @@ def trajectory(params: Any, kind: TrajectoryKind, *, radius: float | None = None
                plane: Plane = Plane.HORIZONTAL, center: Sequence[float] | None = None, period: float = 2.0,
                cycles: float = 1.0, rate: float = 100.0, waypoints_csv: str | None = None, speed: float = 20.0,
                measured_csv: str | None = None, plot: bool = False, csv: bool = False,
-               bundle: bool = False) -> JobResult[TrajectoryValues]:
+               bundle: bool = False, allow_large: bool = False) -> JobResult[TrajectoryValues]:
     """Plan a circle or a waypoint path (CSV text x_mm,y_mm,z_mm[,t_s]), check it is reachable, and the
     motor-angle commands; with ``measured_csv`` (t_s,x_mm,y_mm,z_mm) the tracking error."""
     if kind not in tuple(TrajectoryKind):
         raise SpecError("KIND", f"= {kind!r} is not a trajectory kind", "circle or waypoints")
+    import numpy as np
+
     from ..assembly import trajectory as tr
     from ..formats.csv import trajectory_csv
     from ..formats.strict_json import dumps, json_ready
 
+    period = number(period, "period", 0.0, 3600.0, lo_open=True, unit="s", example=2.0)
+    cycles = number(cycles, "cycles", 0.0, 1000.0, lo_open=True, example=1.0)
+    rate = number(rate, "rate", 0.0, 1e5, lo_open=True, unit="Hz", example=100.0)
+    speed = number(speed, "speed", 0.0, 1e4, lo_open=True, unit="mm/s", example=20.0)
+    if radius is not None:
+        radius = number(radius, "radius", 0.0, 1000.0, lo_open=True, unit="mm", example=7.0)
+    if center is not None:
+        center = [number(c, "center", -1e4, 1e4, unit="mm", example=0.0) for c in center]
     count = None
     if kind == TrajectoryKind.CIRCLE:
+        bounds.TRAJECTORY_SAMPLES.check(cycles * period * rate, allow_large)
         if waypoints_csv is not None:
-            raise SpecError("--waypoints", "only applies to `rebo trajectory waypoints`", "drop --waypoints")
+            raise SpecError("waypoints", "only apply to waypoint trajectories", "no waypoints for a circle")
         if plane not in tr.PLANES:
-            raise SpecError("--plane", f"= {plane!r} is not a circle plane", "--plane horizontal, vertical or "
+            raise SpecError("plane", f"= {plane!r} is not a circle plane", "plane = horizontal, vertical or "
                             "vertical-yz")
         if radius is None:
             radius = 7.0 if plane == Plane.HORIZONTAL else 6.0
         path = tr.circle(params, radius, str(plane), center, period, rate, cycles)
     else:
         if waypoints_csv is None:
-            raise SpecError("--waypoints", "is required for `rebo trajectory waypoints`", "--waypoints path.csv")
-        pts, times = tr.read_points_csv(waypoints_csv, "--waypoints")
+            raise SpecError("waypoints", "are required for a waypoint trajectory", "waypoints = path.csv")
+        pts, times = tr.read_points_csv(waypoints_csv, "waypoints")
         count = len(pts)
+        length = float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
+        duration = float(times[-1] - times[0]) if times is not None and len(times) > 1 else length / speed
+        bounds.TRAJECTORY_SAMPLES.check(duration * rate, allow_large)
         path = tr.waypoints(params, pts, times, speed, rate)
     feasible = tr.require_feasible(path)
     tracking = mt = mp = None
     if measured_csv is not None:
-        mp, mt = tr.read_points_csv(measured_csv, "--measured")
+        mp, mt = tr.read_points_csv(measured_csv, "measured")
         if mt is None:
-            raise SpecError("--measured", "CSV needs a t_s column", "a header t_s,x_mm,y_mm,z_mm")
+            raise SpecError("measured", "CSV needs a t_s column", "a header t_s,x_mm,y_mm,z_mm")
         tracking = tr.tracking_error(path, mt, mp)
     payload: dict[str, Any] = {"kind": str(kind), "params": params.as_dict(), "feasibility": feasible.as_dict(),
                                "tracking": tracking.as_dict() if tracking else None}
@@ -176,7 +192,7 @@ def juggle(params: Any, *, ball: Ball = Ball.SHOT_1KG, precompression: float = 1
            restitution: float | None = None, mass: float | None = None, paddle_mass: float = 0.0,
            separation: Separation = Separation.REST_LENGTH, start_apex: float = 100.0, bounces: int = 20,
            calibrate_csv: str | None = None, fit_restitution: bool = False, plot: bool = False, csv: bool = False,
-           bundle: bool = False) -> JobResult[JuggleValues]:
+           bundle: bool = False, allow_large: bool = False) -> JobResult[JuggleValues]:
     """Simulate the juggler bounce by bounce: steady apex, its stability and basin; with
     ``calibrate_csv`` (precompression_mm,apex_mm of steady apexes) fit B_s (and the restitution)."""
     import numpy as np
@@ -187,19 +203,27 @@ def juggle(params: Any, *, ball: Ball = Ball.SHOT_1KG, precompression: float = 1
     from ..formats.csv import apex_csv, bounces_csv, return_map_csv
     from ..formats.strict_json import dumps, json_ready
 
+    bounces = whole(bounces, "bounces", 1, 1_000_000, example=20)
+    bounds.JUGGLE_BOUNCES.check(bounces, allow_large)
+    damping = number(damping, "damping", 0.0, 1e4, unit="N*s/m", example=5.0)
+    paddle_mass = number(paddle_mass, "paddle_mass", 0.0, 100.0, unit="kg", example=0.0)
+    start_apex = number(start_apex, "start_apex", -1e4, 1e5, unit="mm", example=100.0)
+    if mass is not None:
+        mass = number(mass, "mass", 0.0, 100.0, lo_open=True, unit="kg", example=1.0)
+    if restitution is not None:
+        restitution = number(restitution, "restitution", 0.0, 1.0, lo_open=True, example=0.9)
+    precompression = number(precompression, "precompression", 0.0, 1e4, lo_open=True, unit="mm", example=12.5)
     chosen = get_ball(ball)
     if restitution is not None or mass is not None:
         chosen = BallSpec(chosen.name, chosen.mass if mass is None else mass,
                           chosen.restitution if restitution is None else restitution, chosen.description)
     if separation not in tuple(Separation):
-        raise SpecError("--separation", f"= {separation!r} is not a separation rule", "rest-length or zero-force")
-    if not 1 <= bounces <= 100000:
-        raise SpecError("--bounces", f"= {bounces} must be in [1, 100000]", "--bounces 20")
+        raise SpecError("separation", f"= {separation!r} is not a separation rule", "rest-length or zero-force")
     model = JugglingModel(ball=chosen, precompression=precompression, damping=damping, robot=params,
                           paddle_mass=paddle_mass, separation=separation)
     if start_apex <= -precompression:
-        raise SpecError("--start-apex", f"= {start_apex:g} mm must be above the pre-compressed paddle "
-                        f"(> -{precompression:g} mm)", "--start-apex 100")
+        raise SpecError("start_apex", f"= {start_apex:g} mm must be above the pre-compressed paddle "
+                        f"(> -{precompression:g} mm)", "start_apex = 100")
     calibration = None
     if calibrate_csv is not None:
         pairs = jm.read_calibration_csv(calibrate_csv)

@@ -8,7 +8,7 @@ from typing import Any
 from ..choices import DesignKind
 from ..outputs import JobResult, OutputSet
 from ..units import STIFFNESS_UNITS
-from ..validate import whole
+from ..validate import number, whole
 from .inputs import Design, spec_warnings
 
 MAX_COUNT = 1000        # springs in parallel or in series: beyond this it is not a robot
@@ -50,6 +50,9 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     from ..stiffness.stress import stress_strain
 
     springs, stacked = _count(springs, "springs"), _count(stacked, "stacked")
+    if hookean_fraction is not None:
+        hookean_fraction = number(hookean_fraction, "hookean_fraction", 0.0, 1.0, lo_open=True, hi_open=True,
+                                  example=0.8)
     model = _model_or_law(model)
     pred = predict(design, model)
     curve = force_stroke(design, model, stiffness=pred.stiffness,
@@ -101,6 +104,21 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
     from ..stiffness.design import pick as pick_design
     from .flat import pattern as pattern_job
 
+    target = number(target, "stiffness", 1.0, 1e6, unit="N/m", example=1000.0)   # the target, as the kernel names it
+    tolerance_percent = number(tolerance_percent, "tolerance_percent", 0.0, 50.0, lo_open=True, unit="%",
+                               example=2.0)
+    grid_step = number(grid_step, "grid_step", 0.05, 10.0, unit="deg", example=1.0)
+    top = whole(top, "top", 1, 100, example=8)
+    pick = whole(pick, "pick", 1, top, example=1)
+    for name, value, lo, hi, unit in (("max_cone_angle", max_cone_angle, 1.0, 89.0, "deg"),
+                                      ("max_diameter", max_diameter, 1.0, 1e4, "mm"),
+                                      ("stroke", stroke, 0.0, 1e4, "mm"),
+                                      ("layer_height", layer_height, 0.5, 500.0, "mm"),
+                                      ("thickness", thickness, 0.01, 5.0, "mm")):
+        if value is not None:
+            number(value, name, lo, hi, unit=unit)
+    if layers is not None:
+        whole(layers, "layers", 1, 1000, example=8)
     model = _model_or_law(model)
     limits = DesignLimits(max_cone_angle=max_cone_angle if max_cone_angle is not None else model.domain.beta_range[1],
                           max_diameter=max_diameter, min_stroke=stroke, thickness=thickness, n_layers=layers,

@@ -141,14 +141,20 @@ def previous_bundle(out_dir: Path) -> set[str]:
     return {p for p in listed if isinstance(p, str)} | {MANIFEST}
 
 
-def check_result(result: Any, out_dir: str | Path, force: bool = False) -> list[Path]:
-    """Refuse before anything is written: a file in the way of the folder, or files that exist."""
+def check_folder(out_dir: str | Path) -> None:
+    """Refuse an output folder that cannot be made (a file where it, or a parent, should be)."""
     out_dir = Path(out_dir)
     blocker = _in_the_way(out_dir)
     if blocker == out_dir:
         raise OutputError(f"--out {out_dir} exists and is not a folder")
     if blocker is not None:
         raise OutputError(f"--out {out_dir}: {blocker} is a file, so no folder can be made below it")
+
+
+def check_result(result: Any, out_dir: str | Path, force: bool = False) -> list[Path]:
+    """Refuse before anything is written: a file in the way of the folder, or files that exist."""
+    out_dir = Path(out_dir)
+    check_folder(out_dir)
     paths = targets(result, out_dir)
     if not force:
         clash = [p for p in paths if p.exists() or p.is_symlink()]
