@@ -111,7 +111,7 @@ def test_build_project_file_and_progress(tmp_path):
     out = tmp_path / "out"
     res = runner.invoke(app, ["build", str(path), "--out", str(out)])
     assert res.exit_code == 0, res.output
-    assert "rebo: build: nesting" in res.output and "material use" in res.output
+    assert "material use" in res.output and "nesting" not in res.stderr    # no progress when piped
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["machine"]["bed"] == "hobby-495x279" and manifest["machine"]["gap_mm"] == 2
     assert any(f["path"].endswith("true-size.pdf") for f in manifest["files"])

@@ -309,15 +309,19 @@ class JuggleRun:
         return "captured" if last is not None and last.captured else None
 
 
-def simulate(model: JugglingModel, start_apex: float = 100.0, bounces: int = 30) -> JuggleRun:
-    """Bounce ``bounces`` times from ``start_apex`` (mm); stops early if the ball is captured."""
+def simulate(model: JugglingModel, start_apex: float = 100.0, bounces: int = 30,
+             each: Callable[[int], None] | None = None) -> JuggleRun:
+    """Bounce ``bounces`` times from ``start_apex`` (mm); stops early if the ball is captured.
+    ``each(i)`` is called after bounce ``i`` (for a progress bar)."""
     if not (isinstance(bounces, int) and bounces >= 1):
         raise SpecError("bounces", f"= {bounces!r} must be a positive integer", "bounces = 30")
     history = []
     apex = start_apex
-    for _ in range(bounces):
+    for i in range(bounces):
         b = bounce(model, apex)
         history.append(b)
+        if each is not None:
+            each(i + 1)
         if b.captured:
             break
         apex = b.next_apex

@@ -8,6 +8,7 @@ from typing import Annotated, Optional
 import typer
 
 from . import app
+from .progress import progress
 from .spec_options import (
     AllowLargeOpt,
     BaseSideOpt,
@@ -17,6 +18,7 @@ from .spec_options import (
     LayerHeightOpt,
     LayersOpt,
     PresetOpt,
+    QuietOpt,
     SidesOpt,
     SpecFileOpt,
     ThetaRuleOpt,
@@ -24,7 +26,6 @@ from .spec_options import (
     TuckOpt,
     out_folder,
     print_files,
-    say,
     write_bundle,
 )
 
@@ -52,7 +53,7 @@ def build(
     out: Annotated[Path, typer.Option("--out", help="Output folder.", file_okay=False)] = Path("out/build"),
     force: ForceOpt = False,
     zip_: Annotated[bool, typer.Option("--zip", help="Also write one .zip of the whole bundle.")] = False,
-    allow_large: AllowLargeOpt = False,
+    allow_large: AllowLargeOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """Nest every part on the cutter's sheets and write SVG, DXF, true-size and tiled PDFs, a job sheet
     and a manifest (mm)."""
@@ -67,7 +68,8 @@ def build(
                            changes=overrides(n_sides=sides, n_layers=layers, layer_height=layer_height,
                                              cone_angle=cone_angle, base_side=base_side, tuck=tuck,
                                              theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
-    result = jobs.build(project, progress=lambda msg: say(f"build: {msg}"), allow_large=allow_large)
+    with progress(quiet) as report:
+        result = jobs.build(project, progress=report, allow_large=allow_large)
     print_files(result, out, write_bundle(result, out, force), "format")
     for row in result.report["summary"]:
         w, h = row["sheet_mm"]

@@ -9,6 +9,7 @@ import typer
 
 from ..choices import FoldFormat, Part, View, names
 from . import app
+from .progress import progress
 from .spec_options import (
     AllowLargeOpt,
     BaseSideOpt,
@@ -18,6 +19,7 @@ from .spec_options import (
     LayerHeightOpt,
     LayersOpt,
     PresetOpt,
+    QuietOpt,
     SidesOpt,
     SpecFileOpt,
     ThetaRuleOpt,
@@ -27,7 +29,6 @@ from .spec_options import (
     echo_json,
     out_folder,
     print_files,
-    say,
     warn,
     write_bundle,
 )
@@ -53,7 +54,7 @@ def fold_command(
     solid: Annotated[bool, typer.Option("--solid/--no-solid", help="Also write the thickened, printable solid.")]
         = True,
     caps: Annotated[bool, typer.Option("--caps", help="Add end plates to the solids (bench tests).")] = False,
-    as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
+    as_json: JsonOpt = False, allow_large: AllowLargeOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """Fold a design: rest-state meshes (STL/3MF/OBJ/PLY mm, GLB m +Y up), printable solids, FOLD with the
     folded frame, PNG previews, a manifest, and its measurements."""
@@ -65,8 +66,9 @@ def fold_command(
     out_folder(out)
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
-    result = jobs.fold(chosen, part=part, formats=formats, solid=solid, caps=caps, preview=preview,
-                       stem=preset or "rebo", progress=say, allow_large=allow_large)
+    with progress(quiet) as report:
+        result = jobs.fold(chosen, part=part, formats=formats, solid=solid, caps=caps, preview=preview,
+                           stem=preset or "rebo", progress=report, allow_large=allow_large)
     warn(result)
     manifest = write_bundle(result, out, force)
     if as_json:
@@ -87,7 +89,7 @@ def preview_command(
     views: Annotated[str, typer.Option("--views", help="Comma list of " + ",".join(names(View)) + ".")]
         = ",".join(names(View)),
     out: OutOpt = Path("out/preview"),
-    force: ForceOpt = False, allow_large: AllowLargeOpt = False,
+    force: ForceOpt = False, allow_large: AllowLargeOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """A quick PNG look at the folded rest state of any design (one image, both layers if double)."""
     from .. import jobs
@@ -97,7 +99,9 @@ def preview_command(
     out_folder(out)
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
-    result = jobs.preview(chosen, part=part, views=chosen_views, stem=preset or "rebo", allow_large=allow_large)
+    with progress(quiet) as report:
+        report("folding and drawing")
+        result = jobs.preview(chosen, part=part, views=chosen_views, stem=preset or "rebo", allow_large=allow_large)
     warn(result)
     manifest = write_bundle(result, out, force)
     f = result.bundle[0]

@@ -14,7 +14,8 @@ import typer
 from ..choices import Ball, Plane, Separation, TrajectoryKind
 from ..errors import SpecError
 from . import app
-from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, echo_json, say
+from .progress import progress
+from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, QuietOpt, echo_json, say
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..outputs import JobResult
@@ -92,6 +93,7 @@ def workspace(
         "--csv", help="Write the open-loop boundary test (12 edges: lengths, points, motor angles).",
         dir_okay=False)] = None,
     out: OutOpt = None, force: ForceOpt = False, as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
+    quiet: QuietOpt = False,
 ) -> None:
     """Workspace volume (quadrature and mesh), convex hull, bounding box; draw and export it."""
     from .. import jobs
@@ -100,9 +102,11 @@ def workspace(
     params = _params(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
     singles = {"plot": plot, "mesh": mesh, "csv": csv}
     _check(singles, out, force)
-    result = jobs.workspace(params, order=order, mesh_resolution=mesh_resolution, plot=plot is not None,
-                            mesh=WorkspaceMesh(mesh.suffix.lower().lstrip(".")) if mesh else None,
-                            csv=csv is not None, bundle=out is not None, allow_large=allow_large)
+    with progress(quiet) as report:
+        result = jobs.workspace(params, order=order, mesh_resolution=mesh_resolution, plot=plot is not None,
+                                mesh=WorkspaceMesh(mesh.suffix.lower().lstrip(".")) if mesh else None,
+                                csv=csv is not None, bundle=out is not None, allow_large=allow_large,
+                                progress=report)
     _write(result, singles, out, force)
     if as_json:
         echo_json(result.report)
@@ -218,7 +222,7 @@ def juggle(
     d: DOpt = 35.0, l_max: LMaxOpt = 88.0, l_min: LMinOpt = None, pulley_radius: PulleyOpt = 10.0,
     stiffness: StiffOpt = 1035.0, torque_limit: TorqueOpt = None,
     csv: CsvOpt = None, plot: PlotOpt = None, out: OutOpt = None, force: ForceOpt = False,
-    as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
+    as_json: JsonOpt = False, allow_large: AllowLargeOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """Simulate the juggler bounce by bounce; steady apex, its stability and basin; plots."""
     from .. import jobs
@@ -226,11 +230,12 @@ def juggle(
     params = _params(d, l_max, l_min, pulley_radius, stiffness, torque_limit)
     singles = {"csv": csv, "plot": plot}
     _check(singles, out, force)
-    result = jobs.juggle(params, ball=ball, precompression=precompression, damping=damping, restitution=restitution,
-                         mass=mass, paddle_mass=paddle_mass, separation=separation, start_apex=start_apex,
-                         bounces=bounces, calibrate_csv=_read_text(calibrate, "--calibrate"),
-                         fit_restitution=fit_restitution, plot=plot is not None, csv=csv is not None,
-                         bundle=out is not None, allow_large=allow_large)
+    with progress(quiet) as report:
+        result = jobs.juggle(params, ball=ball, precompression=precompression, damping=damping,
+                             restitution=restitution, mass=mass, paddle_mass=paddle_mass, separation=separation,
+                             start_apex=start_apex, bounces=bounces, calibrate_csv=_read_text(calibrate, "--calibrate"),
+                             fit_restitution=fit_restitution, plot=plot is not None, csv=csv is not None,
+                             bundle=out is not None, allow_large=allow_large, progress=report)
     _write(result, singles, out, force)
     if as_json:
         echo_json(result.report)

@@ -9,6 +9,7 @@ import typer
 
 from ..choices import Part, Profile
 from . import app
+from .progress import progress
 from .spec_options import (
     AllowLargeOpt,
     BaseSideOpt,
@@ -19,6 +20,7 @@ from .spec_options import (
     LayerHeightOpt,
     LayersOpt,
     PresetOpt,
+    QuietOpt,
     SidesOpt,
     SpecFileOpt,
     ThetaRuleOpt,
@@ -28,7 +30,6 @@ from .spec_options import (
     echo_json,
     out_folder,
     print_files,
-    say,
     warn,
     write_bundle,
 )
@@ -91,7 +92,7 @@ def pattern(
     margin: Annotated[Optional[float], typer.Option("--margin", help="Blank border, mm (default 5).")] = None,
     label: Annotated[bool, typer.Option("--label/--no-label", help="Engrave a spec label.")] = True,
     glue_marks: Annotated[bool, typer.Option("--glue-marks/--no-glue-marks", help="Mark the glue area.")] = True,
-    allow_large: AllowLargeOpt = False,
+    allow_large: AllowLargeOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """Write crease patterns (SVG, DXF, FOLD; PNG with --preview) and a manifest."""
     from .. import jobs
@@ -105,7 +106,8 @@ def pattern(
     formats = choice_list(fmt, PatternFormat, "--format") + ([PatternFormat.PNG] if preview else [])
     options = drawing_options(kerf=kerf, margin=margin, perforation=cut_bridge(perforate), label=label,
                               glue_marks=glue_marks)
-    result = jobs.pattern(chosen, part=part, formats=formats, profile=profile, options=options,
-                          stem=preset or "rebo", progress=say, allow_large=allow_large)
+    with progress(quiet) as report:
+        result = jobs.pattern(chosen, part=part, formats=formats, profile=profile, options=options,
+                              stem=preset or "rebo", progress=report, allow_large=allow_large)
     warn(result)
     print_files(result, out, write_bundle(result, out, force), "format", "part")

@@ -9,7 +9,8 @@ import typer
 
 from ..errors import SpecError
 from . import app
-from .spec_options import ForceOpt, out_folder, print_files, say, write_bundle
+from .progress import progress
+from .spec_options import ForceOpt, QuietOpt, out_folder, print_files, say, write_bundle
 
 
 def _opt(flag: str, text: str, **kw: Any):
@@ -49,7 +50,7 @@ def robot(
     kerf: Annotated[Optional[float], _opt("--kerf", "Laser kerf for the plates, mm [0].")] = None,
     preview: Annotated[bool, _opt("--preview/--no-preview", "Write the assembly GLB and PNG.")] = True,
     out: Annotated[Path, _opt("--out", "Output folder.", file_okay=False)] = Path("out/robot"),
-    force: ForceOpt = False,
+    force: ForceOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """Write the juggler's springs (with tabs), plates, pulley, BOM and assembly preview, plus a manifest."""
     from .. import jobs
@@ -58,7 +59,8 @@ def robot(
     flags = {k: v for k, v in locals().items() if k in FLAG_TARGETS or k == "motor_torque"}
     out_folder(out)
     try:
-        result = jobs.robot(robot_spec(spec, flags), preview=preview, progress=say)
+        with progress(quiet) as report:
+            result = jobs.robot(robot_spec(spec, flags), preview=preview, progress=report)
     except SpecError as exc:
         raise in_flag_terms(exc) from None
     print_files(result, out, write_bundle(result, out, force), "format", "part")

@@ -32,6 +32,7 @@ ThicknessOpt = Annotated[Optional[float], typer.Option("--thickness", help="Shee
 GlueTabOpt = Annotated[Optional[float], typer.Option("--glue-tab", help="Glue tab width, mm (default 6).")]
 ForceOpt = Annotated[bool, typer.Option("--force", help="Overwrite existing files.")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar (none is shown when piped).")]
 AllowLargeOpt = Annotated[bool, typer.Option("--allow-large", help="Run work beyond the size bounds (slow).")]
 
 

@@ -68,12 +68,12 @@ def _items(parts: list[Part]) -> list[Item]:
 
 
 def build_bundle(project: Project, extra_groups: tuple[PartGroup, ...] = (), command: str = "build",
-                 progress: Callable[[str], None] | None = None) -> Build:
+                 progress: Callable[..., None] | None = None) -> Build:
     """Resolve, nest, draw and render the whole job; nothing is written yet."""
     from ..formats.dxf import drawing_to_dxf
     from ..formats.svg import drawing_to_svg
 
-    say = progress or (lambda _msg: None)
+    say = progress or (lambda *_args: None)
     opt, machine = project.output, project.machine
     prof = get_profile(machine.profile)
     groups = resolve_groups(project, tuple(extra_groups))
@@ -95,7 +95,8 @@ def build_bundle(project: Project, extra_groups: tuple[PartGroup, ...] = (), com
                                 f"{opt.stem}-{material}-sheet{i + 1:02d}", _parts=parts))
     out = OutputSet(command)
     for k, sh in enumerate(sheets):
-        say(f"sheet {k + 1}/{len(sheets)} ({sh.material} {sh.index + 1}/{sh.count}): {', '.join(opt.formats)}")
+        say(f"sheet {k + 1}/{len(sheets)} ({sh.material} {sh.index + 1}/{sh.count}): {', '.join(opt.formats)}",
+            k / len(sheets))
         meta = {"sheet": sh.index + 1, "material": sh.material, "units": "mm"}
         if "svg" in opt.formats:
             _add(out, sh, "svg", f"sheets/{sh.stem}.svg", drawing_to_svg(sh.drawing, prof), profile=prof.name, **meta)

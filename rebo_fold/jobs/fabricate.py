@@ -75,7 +75,7 @@ def check_work(project: Any, allow_large: bool = False) -> None:
         bounds.TILED_PAGES.check(pages, allow_large)
 
 
-def build(project: Any, progress: Callable[[str], None] | None = None,
+def build(project: Any, progress: Callable[..., None] | None = None,
           allow_large: bool = False) -> JobResult[Any]:
     """Resolve, nest, draw and render the whole fabrication job of ``project``."""
     from ..fabrication.bundle import build_bundle

@@ -48,7 +48,7 @@ class _Files:
 
 def workspace(params: Any, *, order: int = 16, mesh_resolution: int = 32, plot: bool = False,
               mesh: WorkspaceMesh | None = None, csv: bool = False, bundle: bool = False,
-              allow_large: bool = False) -> JobResult[Any]:
+              allow_large: bool = False, progress: Callable[..., None] | None = None) -> JobResult[Any]:
     """Workspace volume (quadrature and mesh), convex hull, bounding box; its picture, solid and boundary test."""
     order = whole(order, "order", 1, 200, example=16)
     mesh_resolution = whole(mesh_resolution, "mesh_resolution", 2, 1000, example=32)
@@ -59,7 +59,10 @@ def workspace(params: Any, *, order: int = 16, mesh_resolution: int = 32, plot: 
     from ..formats.csv import boundary_csv
     from ..formats.strict_json import dumps, json_ready
 
+    report = progress or (lambda *_a, **_k: None)
+    report("volume by quadrature and by mesh")
     summary = summarize(params, order=order, mesh_resolution=mesh_resolution)
+    report("boundary and solid")
     values = summary.as_dict()
     edges = boundary_edges(params)
     solid = boundary_mesh(params, mesh_resolution)
@@ -192,7 +195,8 @@ def juggle(params: Any, *, ball: Ball = Ball.SHOT_1KG, precompression: float = 1
            restitution: float | None = None, mass: float | None = None, paddle_mass: float = 0.0,
            separation: Separation = Separation.REST_LENGTH, start_apex: float = 100.0, bounces: int = 20,
            calibrate_csv: str | None = None, fit_restitution: bool = False, plot: bool = False, csv: bool = False,
-           bundle: bool = False, allow_large: bool = False) -> JobResult[JuggleValues]:
+           bundle: bool = False, allow_large: bool = False,
+           progress: Callable[..., None] | None = None) -> JobResult[JuggleValues]:
     """Simulate the juggler bounce by bounce: steady apex, its stability and basin; with
     ``calibrate_csv`` (precompression_mm,apex_mm of steady apexes) fit B_s (and the restitution)."""
     import numpy as np
@@ -231,7 +235,11 @@ def juggle(params: Any, *, ball: Ball = Ball.SHOT_1KG, precompression: float = 1
         chosen = BallSpec(chosen.name, chosen.mass, calibration.restitution, chosen.description)
         model = model.replace(ball=chosen, damping=calibration.damping)
 
-    run = simulate(model, start_apex, bounces)
+    report = progress or (lambda *_a, **_k: None)
+    step = max(1, bounces // 200)            # a few hundred updates are plenty for a bar
+    run = simulate(model, start_apex, bounces,
+                   each=lambda i: report(f"bounce {i}/{bounces}", i / bounces) if i % step == 0 else None)
+    report("fixed point and basin of attraction")
     fp = jm.fixed_point(model, guess=max(run.apexes[-1], 1.0) if math.isfinite(run.apexes[-1]) else 100.0)
     basin = jm.basin(model, fp=fp)
     payload = {"model": model.as_dict(), "params": params.as_dict(), "start_apex_mm": start_apex,
