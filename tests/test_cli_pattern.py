@@ -76,7 +76,7 @@ def test_work_beyond_the_bounds_is_refused_before_any_work(tmp_path):
     import time
 
     out = tmp_path / "x"
-    for args, flag in ((["pattern", "--perforate", "0.01/0.01", "--no-glue-marks"], "--perforate"),
+    for args, flag in ((["pattern", "--sides", "12", "--layers", "100", "--perforate", "0.1/0.1"], "--perforate"),
                        (["pattern", "--sides", "64", "--layers", "1000"], "--layers"),
                        (["fold", "--sides", "24", "--layers", "300", "--cone-angle", "70", "--base-side", "30",
                          "--glue-tab", "3"], "--layers"),

@@ -29,22 +29,28 @@ from ..errors import SpecError
 from ..pattern.double import DoubleSpec
 from ..pattern.mount_tabs import MountTabs
 from ..pattern.presets import preset
+from ..validate import number
 from .params import JugglerParams
 
 N_LEGS = 3
 
 
+MIN_FEATURE = 0.1      # mm: the smallest hole, wall or clearance a laser or a printer makes
+MAX_SIZE = 1000.0      # mm: a bench-top robot
+MASSES = {"mass": (0.01, 1000.0, "g"), "density": (0.1, 30.0, "g/cm^3"), "mass_per_metre": (0.001, 1000.0, "g/m")}
+
+
 def _positive(obj: Any, prefix: str, *names: str, zero_ok: tuple[str, ...] = ()) -> None:
-    """Validate (and coerce to float) positive finite fields of a frozen dataclass."""
+    """Validate (and coerce to float) the sizes of a frozen dataclass: each in [0.1, 1000] mm (or a
+    mass or density in its own range); a ``zero_ok`` field may also be exactly 0."""
     for name in names:
         v = getattr(obj, name)
-        ok = not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
-        ok = ok and (v >= 0 if name in zero_ok else v > 0)
-        if not ok:
-            bound = ">= 0" if name in zero_ok else "> 0"
-            raise SpecError(f"{prefix}.{name}", f"= {v!r} must be a finite number {bound} mm",
-                            f"{prefix}.{name} = {getattr(type(obj), name)}")
-        object.__setattr__(obj, name, float(v))
+        lo, hi, unit = MASSES.get(name, (MIN_FEATURE, MAX_SIZE, "mm"))
+        key, default = f"{prefix}.{name}", getattr(type(obj), name)
+        if name in zero_ok and not isinstance(v, bool) and v == 0:
+            object.__setattr__(obj, name, 0.0)
+            continue
+        object.__setattr__(obj, name, number(v, key, lo, hi, unit=unit, example=default))
 
 
 @dataclass(frozen=True)

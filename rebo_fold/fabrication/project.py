@@ -45,6 +45,7 @@ from types import MappingProxyType
 from typing import Any
 
 from ..errors import SpecError
+from ..formats.drawing import MAX_DASH, MIN_DASH
 from .beds import BEDS, PAPERS, Size, parse_size
 
 SHEET_PROFILES = ("laser", "print")
@@ -171,8 +172,8 @@ class Machine:
                     p = (p,)
             if not isinstance(p, (list, tuple)) or len(p) != 2:
                 raise SpecError("perforation", f"= {self.perforation!r} must be [cut, bridge] in mm", "[2.0, 1.0]")
-            cut = _number(p[0], "perforation", 0.0, 100.0, strict=True, example="[2.0, 1.0]")
-            bridge = _number(p[1], "perforation", 0.0, 100.0, strict=True, example="[2.0, 1.0]")
+            cut = _number(p[0], "perforation", MIN_DASH, MAX_DASH, example="[2.0, 1.0]")
+            bridge = _number(p[1], "perforation", MIN_DASH, MAX_DASH, example="[2.0, 1.0]")
             object.__setattr__(self, "perforation", (cut, bridge))
 
 

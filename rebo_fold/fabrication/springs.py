@@ -16,7 +16,7 @@ from .project import Material, PartEntry, rekey
 SPRING_KEYS = ("preset", "spec", "design", "mount_tabs")
 
 
-def _design(entry: PartEntry, material: Material) -> ReboSpec | DoubleSpec:
+def spring_design(entry: PartEntry, material: Material) -> ReboSpec | DoubleSpec:
     opts, where = entry.options, entry.where
     for key in opts:
         if key not in SPRING_KEYS:
@@ -93,7 +93,7 @@ def spring_part(name: str, pat: CreasePattern, layer: str, material: Material, c
 
 
 def spring_group(entry: PartEntry, material: Material, ctx: PartContext) -> PartGroup:
-    design = _design(entry, material)
+    design = spring_design(entry, material)
     layers = design.parts() if isinstance(design, DoubleSpec) else {"single": design}
     parts = []
     for layer, spec in layers.items():

@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import SpecError
 from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern
 from ..tolerances import TOL
+from ..validate import number
 from . import arcs
 from .layers import CUT_ORDER, Operation, Profile
 from .layers import profile as get_profile
@@ -40,21 +41,32 @@ class DrawOptions:
     label_height: float = 3.0                        # text height of the label
 
     def __post_init__(self) -> None:
-        for name in ("margin", "kerf", "label_height"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise SpecError(name, f"= {v!r} must be a finite number >= 0 mm", f"{name} = 0")
-        if self.kerf > MAX_KERF:
-            raise SpecError("kerf", f"= {self.kerf:g} mm is more than {MAX_KERF:g} mm; a laser kerf is about "
-                            "0.1-0.3 mm", "kerf = 0.15")
+        object.__setattr__(self, "margin", number(self.margin, "margin", 0.0, MAX_MARGIN, unit="mm", example=5.0))
+        object.__setattr__(self, "label_height", number(self.label_height, "label_height", 0.0, 100.0, unit="mm",
+                                                        example=3.0))
+        kerf = number(self.kerf, "kerf", 0.0, MAX_KERF, unit="mm", example=0.15)
+        if 0.0 < kerf < MIN_KERF:
+            raise SpecError("kerf", f"= {kerf:g} mm is finer than a laser can tell ({MIN_KERF:g} mm)",
+                            "kerf = 0 (no offset) or kerf = 0.15")
+        object.__setattr__(self, "kerf", kerf)
         if self.perforation is not None:
-            cut, bridge = self.perforation
-            if not (math.isfinite(cut) and math.isfinite(bridge) and cut > 0 and bridge > 0):
-                raise SpecError("perforation", f"= {cut:g}/{bridge:g} mm needs positive cut and bridge lengths",
+            if not isinstance(self.perforation, (tuple, list)) or len(self.perforation) != 2:
+                raise SpecError("perforation", f"= {self.perforation!r} must be (cut, bridge) in mm",
                                 "perforation = 2/1")
+            cut, bridge = self.perforation
+            ok = all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                     and MIN_DASH <= v <= MAX_DASH for v in (cut, bridge))
+            if not ok:
+                raise SpecError("perforation", f"= {cut}/{bridge} mm: cut and bridge must each lie in "
+                                f"[{MIN_DASH:g}, {MAX_DASH:g}] mm", "perforation = 2/1")
+            object.__setattr__(self, "perforation", (float(cut), float(bridge)))
 
 
-MAX_KERF = 1.0      # mm
+MAX_KERF = 1.0      # mm: a laser kerf is about 0.1-0.3 mm
+MIN_KERF = 1e-3     # mm: below this an offset is a rounding of the file, not of the cut
+MIN_DASH = 0.1      # mm: the shortest cut or bridge a laser makes of a perforated score
+MAX_DASH = 100.0    # mm
+MAX_MARGIN = 1000.0  # mm
 
 
 def _frozen_points(points: Any, name: str) -> np.ndarray:

@@ -59,12 +59,30 @@ def project_from(project_file: Path | None = None, *, preset: str | None = None,
         raise SpecError(exc.parameter, str(exc)[len(exc.parameter) + 2:]) from None
 
 
+def _springs(project: Any) -> list[tuple[Any, int]]:
+    """(design, copies) of every spring a project cuts, for estimating its work."""
+    from ..assembly.robot import N_LEGS, RobotSpec
+    from ..fabrication.springs import spring_design
+
+    out = []
+    for entry in project.parts:
+        if entry.kind == "spring":
+            out.append((spring_design(entry, project.materials[entry.material]), entry.count))
+        elif entry.kind == "robot":
+            out.append((RobotSpec().spring, N_LEGS * entry.count))
+    return out
+
+
 def check_work(project: Any, allow_large: bool = False) -> None:
     """Refuse a build whose tiled PDFs or nesting would not finish in reasonable time (see ``bounds``)."""
     from ..fabrication.tiles import tile_grid
 
     copies = sum(p.count for p in project.parts)
     bounds.BUILD_PARTS.check(copies, allow_large)
+    perforation = project.machine.perforation
+    if perforation is not None:
+        dashes = sum(bounds.perforation_dashes(design, perforation) * n for design, n in _springs(project))
+        bounds.PERFORATION_DASHES.check(dashes, allow_large, "--perforate 2/1")
     out = project.output
     if "tiled" in out.formats:
         used = {p.material for p in project.parts}
