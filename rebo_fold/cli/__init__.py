@@ -81,7 +81,15 @@ def _root(
 
 
 # Command modules register themselves on import (each keeps its imports lazy).
-from . import build_cmds, fold_cmds, juggler_cmds, pattern_cmds, robot_cmds, stiffness_cmds  # noqa: E402, F401
+from . import (  # noqa: E402, F401
+    build_cmds,
+    fold_cmds,
+    juggler_cmds,
+    pattern_cmds,
+    robot_cmds,
+    serve_cmds,
+    stiffness_cmds,
+)
 
 
 def main() -> None:

@@ -30,21 +30,25 @@ def project_from(project_file: Path | None = None, *, preset: str | None = None,
                  changes: dict[str, Any] | None = None, count: int = 1, bed: str | None = None,
                  profile: str | None = None, kerf: float | None = None, perforate: str | None = None,
                  margin: float | None = None, gap: float | None = None, paper: str | None = None,
-                 overlap: float | None = None, formats: str | None = None, zip: bool = False) -> Any:
-    """The project a build works on: a project file, or one design from a preset, a spec file or
-    fields; then the machine and output settings given on top (errors name the CLI flag)."""
+                 overlap: float | None = None, formats: str | None = None, zip: bool = False,
+                 spec_data: dict[str, Any] | None = None) -> Any:
+    """The project a build works on: a project file, or one design from a preset, a spec file (or its
+    parsed ``spec_data``) or fields; then the machine and output settings given on top (errors name the
+    CLI flag)."""
     from ..fabrication.project import load_project, project_for_design
 
     changes = changes or {}
     if project_file is not None:
-        if preset or spec_file or changes or count != 1:
-            given = "--preset" if preset else "--spec" if spec_file else "--count" if count != 1 else "spec flags"
+        if preset or spec_file or spec_data is not None or changes or count != 1:
+            given = ("--preset" if preset else "--spec" if spec_file or spec_data is not None
+                     else "--count" if count != 1 else "spec flags")
             raise SpecError(given, "cannot be combined with a project file", "put the part in the project's [[parts]]")
         project = load_project(project_file)
     else:
         if count < 1:
             raise SpecError("--count", f"= {count} must be >= 1", "--count 1")
-        project = project_for_design(resolve_design(preset, spec_file, changes), preset or "rebo", count)
+        project = project_for_design(resolve_design(preset, spec_file, changes, spec_data), preset or "rebo",
+                                     count)
     machine = _changed(project.machine, {
         "bed": ("--bed", bed), "profile": ("--profile", profile), "kerf": ("--kerf", kerf),
         "perforation": ("--perforate", cut_bridge(perforate)), "margin": ("--margin", margin), "gap": ("--gap", gap)})

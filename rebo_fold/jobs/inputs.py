@@ -58,14 +58,20 @@ def load_spec_file(path: Path) -> Design:
 
 
 def resolve_design(preset: str | None = None, spec_file: Path | None = None,
-                   changes: dict[str, Any] | None = None) -> Design:
-    """The design a command works on, validated."""
+                   changes: dict[str, Any] | None = None, spec_data: dict[str, Any] | None = None) -> Design:
+    """The design a command works on, validated.
+
+    ``spec_data`` is what a spec file holds, already parsed (the server's JSON
+    body); it takes the place of ``spec_file``.
+    """
     from ..pattern.presets import preset as get_preset
 
     changes = changes or {}
-    if preset and spec_file:
+    if preset and (spec_file or spec_data is not None):
         raise SpecError("--preset", "cannot be combined with --spec", "one of them")
-    if spec_file:
+    if spec_data is not None:
+        design = design_from_dict(spec_data)
+    elif spec_file:
         design = load_spec_file(spec_file)
     elif preset:
         design = get_preset(preset)

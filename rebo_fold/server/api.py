@@ -1,0 +1,310 @@
+"""The HTTP API: each route parses its request, calls the command's job (through the cache) and replies.
+
+Routes are plain functions, so FastAPI runs them on its worker threads and
+a slow job never stalls the server.  Every job is called as the CLI calls
+it, with the CLI's defaults and never with ``allow_large``: the work bounds
+(``jobs.bounds``) hold here as they do on the command line.  A job that makes
+files has two routes: ``POST /api/JOB`` answers with the report and the file
+list, ``POST /api/JOB/files/{path}`` with one file's bytes.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from fastapi import APIRouter, Request
+from fastapi.responses import JSONResponse, Response
+
+from .. import jobs
+from ..formats.strict_json import json_ready
+from ..jobs.inputs import Design, overrides, resolve_design
+from ..outputs import JobResult
+from .cache import ResultCache, cache_key
+from .fields import api_fields_of, field_table
+from .replies import file_reply, job_reply
+from .schemas import (
+    BuildIn,
+    DesignIn,
+    DesignTargetIn,
+    FoldIn,
+    MeshIn,
+    PatternIn,
+    PreviewIn,
+    Refusal,
+    StiffnessIn,
+    WorkspaceIn,
+)
+
+# matplotlib's pyplot (the force-stroke plots) keeps global state: one plot at a time
+PYPLOT = threading.Lock()
+ERROR: dict[int | str, dict[str, Any]] = {422: {"model": Refusal, "description": "Refused, with the CLI's words"}}
+
+router = APIRouter(prefix="/api")
+
+
+def cache(request: Request) -> ResultCache:
+    return request.app.state.cache
+
+
+def design_inputs(body: DesignIn) -> dict[str, Any]:
+    """``resolve_design``'s arguments from a request: the preset, the spec fields, the outer/inner tables."""
+    layers = {name: getattr(body, name) for name in ("outer", "inner") if getattr(body, name) is not None}
+    data = {name: layer.spec_values() for name, layer in layers.items()} if layers else None
+    return {"preset": body.preset, "changes": overrides(**body.spec_values()), "spec_data": data}
+
+
+def design_of(body: DesignIn) -> tuple[Design, str]:
+    """The validated design and the file stem the CLI would use (the preset's name, else ``rebo``)."""
+    return resolve_design(spec_file=None, **design_inputs(body)), body.preset or "rebo"
+
+
+def run(request: Request, job: str, inputs: dict[str, Any], call: Any) -> JobResult[Any]:
+    return cache(request).get(cache_key(job, inputs), call)
+
+
+# --------------------------------------------------------------------------- catalogue
+
+@router.get("/fields", summary="The spec fields: names, units, defaults, bounds")
+def fields() -> JSONResponse:
+    return JSONResponse({"fields": field_table()})
+
+
+@router.get("/presets", summary="The built-in designs (as `rebo presets --json`) and their fields")
+def presets() -> JSONResponse:
+    from ..pattern.presets import preset
+
+    rows = jobs.presets().values
+    designs: dict[str, Any] = {}
+    for row in rows:
+        if row["status"] == "ok":
+            spec = preset(row["name"]).to_dict()
+            designs[row["name"]] = ({k: api_fields_of(v) for k, v in spec.items()} if "outer" in spec
+                                    else api_fields_of(spec))
+    return JSONResponse({"presets": rows, "designs": json_ready(designs)})
+
+
+@router.get("/models", summary="The stiffness models a request may name")
+def models() -> JSONResponse:
+    from ..stiffness.registry import DEFAULT_MODEL, MODELS, get_model
+
+    rows = [{"key": m.key, "summary": m.summary, **json_ready(get_model(m.key).describe())} for m in MODELS]
+    return JSONResponse({"default": DEFAULT_MODEL, "models": rows})
+
+
+# --------------------------------------------------------------------------- flat pattern
+
+@router.post("/info", summary="Every derived quantity of a design (as `rebo info --json`)", responses=ERROR)
+def info(body: DesignIn, request: Request) -> JSONResponse:
+    design, _ = design_of(body)
+    result = run(request, "info", {"design": design.to_dict()}, lambda: jobs.info(design))
+    return job_reply(result, feasible=True)
+
+
+def _pattern(body: PatternIn, request: Request) -> JobResult[Any]:
+    from ..jobs.flat import drawing_options
+
+    design, stem = design_of(body)
+    options = drawing_options(kerf=body.kerf_mm, margin=body.margin_mm, perforation=body.perforation_mm,
+                              label=body.label, glue_marks=body.glue_marks)
+    formats = list(dict.fromkeys(body.formats))
+    inputs = {"design": design.to_dict(), "stem": stem, "part": body.part, "formats": formats,
+              "profile": body.profile, "options": options.__dict__}
+    return run(request, "pattern", inputs, lambda: jobs.pattern(design, part=body.part, formats=formats,
+                                                                profile=body.profile, options=options, stem=stem))
+
+
+@router.post("/pattern", summary="Crease patterns: SVG, DXF, FOLD, PNG (as `rebo pattern`)", responses=ERROR)
+def pattern(body: PatternIn, request: Request) -> JSONResponse:
+    return job_reply(_pattern(body, request), body.inline)
+
+
+@router.post("/pattern/files/{path:path}", summary="One file of `rebo pattern`", response_class=Response,
+             responses=ERROR)
+def pattern_file(path: str, body: PatternIn, request: Request) -> Response:
+    return file_reply(_pattern(body, request), path)
+
+
+# --------------------------------------------------------------------------- folded
+
+def _fold(body: FoldIn, request: Request) -> JobResult[Any]:
+    design, stem = design_of(body)
+    formats = list(dict.fromkeys(body.formats))
+    inputs = {"design": design.to_dict(), "stem": stem, "part": body.part, "formats": formats,
+              "solid": body.solid, "caps": body.caps, "preview": body.preview}
+    return run(request, "fold", inputs, lambda: jobs.fold(design, part=body.part, formats=formats, solid=body.solid,
+                                                          caps=body.caps, preview=body.preview, stem=stem))
+
+
+@router.post("/fold", summary="Folded meshes, solids, FOLD, previews and measurements (as `rebo fold`)",
+             responses=ERROR)
+def fold(body: FoldIn, request: Request) -> JSONResponse:
+    return job_reply(_fold(body, request), body.inline)
+
+
+@router.post("/fold/files/{path:path}", summary="One file of `rebo fold`", response_class=Response,
+             responses=ERROR)
+def fold_file(path: str, body: FoldIn, request: Request) -> Response:
+    return file_reply(_fold(body, request), path)
+
+
+@router.post("/fold/mesh", summary="The folded rest state as arrays for a 3D view (mm, z = tube axis)",
+             responses=ERROR)
+def fold_mesh(body: MeshIn, request: Request) -> JSONResponse:
+    from ..choices import FoldFormat
+
+    # the same job as `rebo fold --format glb --no-solid --no-preview`, so its GLB download is this mesh
+    fold_body = FoldIn(**body.model_dump(), formats=[FoldFormat.GLB], solid=False, preview=False)
+    result = _fold(fold_body, request)
+    layers = []
+    for layer in result.values.folded.layers:
+        kind, _ = layer.face_kinds()
+        layers.append({"part": layer.part, "vertices_mm": layer.coords3d.round(4),
+                       "triangles": layer.triangles, "triangle_kind": kind[layer.triangle_face]})
+    return JSONResponse(json_ready({"units": "mm", "frame": result.extra.get("frame"),
+                                    "measurements": result.report["measurements"], "layers": layers,
+                                    "warnings": list(result.warnings)}))
+
+
+def _preview(body: PreviewIn, request: Request) -> JobResult[Any]:
+    design, stem = design_of(body)
+    views = list(dict.fromkeys(body.views))
+    inputs = {"design": design.to_dict(), "stem": stem, "part": body.part, "views": views}
+    return run(request, "preview", inputs, lambda: jobs.preview(design, part=body.part, views=views, stem=stem))
+
+
+@router.post("/preview", summary="A PNG of the folded rest state (as `rebo preview`)", responses=ERROR)
+def preview(body: PreviewIn, request: Request) -> JSONResponse:
+    return job_reply(_preview(body, request))
+
+
+@router.post("/preview/files/{path:path}", summary="The PNG of `rebo preview`", response_class=Response,
+             responses=ERROR)
+def preview_file(path: str, body: PreviewIn, request: Request) -> Response:
+    return file_reply(_preview(body, request), path)
+
+
+# --------------------------------------------------------------------------- stiffness
+
+def _model(key: str, calibration: Any) -> Any:
+    from ..stiffness.registry import get_model
+
+    if calibration is None:
+        return get_model(key)
+    from ..stiffness.calibration import fit_calibration
+
+    return fit_calibration(calibration.points, geometry=calibration.geometry, material=calibration.material,
+                           name=calibration.name)
+
+
+def _stiffness(body: StiffnessIn, request: Request) -> JobResult[Any]:
+    design, _ = design_of(body)
+    model = _model(body.model, body.calibration)
+    inputs = {"design": design.to_dict(), "model": body.model,
+              "calibration": body.calibration.model_dump() if body.calibration else None,
+              "springs": body.springs, "stacked": body.stacked, "hookean": body.hookean_fraction, "plot": body.plot}
+
+    def call() -> JobResult[Any]:
+        if not body.plot:
+            return jobs.stiffness(design, model=model, springs=body.springs, stacked=body.stacked,
+                                  hookean_fraction=body.hookean_fraction)
+        with PYPLOT:
+            return jobs.stiffness(design, model=model, springs=body.springs, stacked=body.stacked,
+                                  hookean_fraction=body.hookean_fraction, plot=True)
+
+    return run(request, "stiffness", inputs, call)
+
+
+@router.post("/stiffness", summary="Predicted stiffness and force-stroke curve (as `rebo stiffness --json`)",
+             responses=ERROR)
+def stiffness(body: StiffnessIn, request: Request) -> JSONResponse:
+    result = _stiffness(body, request)
+    stroke, force = result.values.curve.sample(body.curve_points)
+    return job_reply(result, curve_samples={"stroke_mm": stroke, "force_N": force})
+
+
+@router.post("/stiffness/files/{path:path}", summary="The force-stroke plot (with plot = true)",
+             response_class=Response, responses=ERROR)
+def stiffness_file(path: str, body: StiffnessIn, request: Request) -> Response:
+    return file_reply(_stiffness(body, request), path)
+
+
+def _design(body: DesignTargetIn, request: Request) -> JobResult[Any]:
+    from ..stiffness.registry import get_model
+
+    model = get_model(body.model)
+    options: dict[str, Any] = {"kind": body.kind, "max_cone_angle": body.max_cone_angle_deg, "max_diameter": body.max_diameter_mm,
+               "stroke": body.stroke_mm, "layers": body.n_layers, "layer_height": body.layer_height_mm,
+               "thickness": body.thickness_mm, "theta_rule": body.theta_rule,
+               "tolerance_percent": body.tolerance_percent, "grid_step": body.grid_step_deg, "top": body.top,
+               "pick": body.pick, "patterns": body.patterns}
+    inputs = {"target": body.stiffness_N_per_m, "model": body.model, **options}
+    return run(request, "design", inputs, lambda: jobs.design(body.stiffness_N_per_m, model=model, **options))
+
+
+@router.post("/design", summary="Springs for a target stiffness, ranked (as `rebo design --json`)",
+             responses=ERROR)
+def design(body: DesignTargetIn, request: Request) -> JSONResponse:
+    return job_reply(_design(body, request), body.inline)
+
+
+@router.post("/design/files/{path:path}", summary="A pattern file of the picked design (with patterns = true)",
+             response_class=Response, responses=ERROR)
+def design_file(path: str, body: DesignTargetIn, request: Request) -> Response:
+    return file_reply(_design(body, request), path)
+
+
+# --------------------------------------------------------------------------- fabrication
+
+def _build(body: BuildIn, request: Request) -> JobResult[Any]:
+    from ..jobs.fabricate import project_from
+
+    perforate = None if body.perforation_mm is None else "{!r}/{!r}".format(*body.perforation_mm)
+    project = project_from(None, count=body.count, bed=body.bed, profile=body.profile, kerf=body.kerf_mm,
+                           perforate=perforate, margin=body.margin_mm, gap=body.gap_mm, paper=body.paper,
+                           overlap=body.overlap_mm, formats=None if body.formats is None else ",".join(body.formats),
+                           zip=body.zip, **design_inputs(body))
+    inputs = {"project": repr(project)}           # a frozen dataclass: its repr is every value it holds
+    return run(request, "build", inputs, lambda: jobs.build(project))
+
+
+@router.post("/build", summary="Every part nested on the cutter's sheets (as `rebo build`; zip on by default)",
+             responses=ERROR)
+def build(body: BuildIn, request: Request) -> JSONResponse:
+    return job_reply(_build(body, request), body.inline)
+
+
+@router.post("/build/files/{path:path}", summary="One file of `rebo build`, e.g. the zip bundle",
+             response_class=Response, responses=ERROR)
+def build_file(path: str, body: BuildIn, request: Request) -> Response:
+    return file_reply(_build(body, request), path)
+
+
+# --------------------------------------------------------------------------- juggler
+
+def _workspace(body: WorkspaceIn, request: Request) -> JobResult[Any]:
+    from ..jobs.juggler import juggler_params
+
+    params = juggler_params(body.d_mm, body.l_max_mm, body.l_min_mm, body.pulley_radius_mm, body.stiffness_N_per_m,
+                            body.torque_limit_N_m)
+    inputs = {"params": params.as_dict(), "order": body.order, "mesh_resolution": body.mesh_resolution,
+              "files": body.files}
+    return run(request, "workspace", inputs, lambda: jobs.workspace(params, order=body.order,
+                                                                    mesh_resolution=body.mesh_resolution,
+                                                                    bundle=body.files))
+
+
+@router.post("/workspace", summary="The juggler's workspace (as `rebo workspace --json`)", responses=ERROR)
+def workspace(body: WorkspaceIn, request: Request) -> JSONResponse:
+    return job_reply(_workspace(body, request), body.inline)
+
+
+@router.post("/workspace/files/{path:path}", summary="One file of `rebo workspace --out` (with files = true)",
+             response_class=Response, responses=ERROR)
+def workspace_file(path: str, body: WorkspaceIn, request: Request) -> Response:
+    return file_reply(_workspace(body, request), path)
+
+
+@router.get("/cache", summary="Entries, bytes, hits and misses of the result cache")
+def cache_stats(request: Request) -> JSONResponse:
+    return JSONResponse(cache(request).stats())
