@@ -233,11 +233,11 @@ def _design(body: DesignTargetIn, request: Request) -> JobResult[Any]:
     from ..stiffness.registry import get_model
 
     model = get_model(body.model)
-    options: dict[str, Any] = {"kind": body.kind, "max_cone_angle": body.max_cone_angle_deg, "max_diameter": body.max_diameter_mm,
-               "stroke": body.stroke_mm, "layers": body.n_layers, "layer_height": body.layer_height_mm,
-               "thickness": body.thickness_mm, "theta_rule": body.theta_rule,
-               "tolerance_percent": body.tolerance_percent, "grid_step": body.grid_step_deg, "top": body.top,
-               "pick": body.pick, "patterns": body.patterns}
+    options: dict[str, Any] = {
+        "kind": body.kind, "max_cone_angle": body.max_cone_angle_deg, "max_diameter": body.max_diameter_mm,
+        "stroke": body.stroke_mm, "layers": body.n_layers, "layer_height": body.layer_height_mm,
+        "thickness": body.thickness_mm, "theta_rule": body.theta_rule, "tolerance_percent": body.tolerance_percent,
+        "grid_step": body.grid_step_deg, "top": body.top, "pick": body.pick, "patterns": body.patterns}
     inputs = {"target": body.stiffness_N_per_m, "model": body.model, **options}
     return run(request, "design", inputs, lambda: jobs.design(body.stiffness_N_per_m, model=model, **options))
 
