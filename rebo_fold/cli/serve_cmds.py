@@ -48,11 +48,14 @@ def serve(
         import webbrowser
 
         webbrowser.open(url)
-    if workers > 1:
-        sock.close()            # uvicorn's own supervisor binds the port for its worker processes
-        uvicorn.run("rebo_fold.server.app:create_app", factory=True, host=host, port=port, workers=workers,
-                    log_level="warning")
-    else:
-        config = uvicorn.Config("rebo_fold.server.app:create_app", factory=True, log_level="warning")
-        uvicorn.Server(config).run(sockets=[sock])
+    try:
+        if workers > 1:
+            sock.close()            # uvicorn's own supervisor binds the port for its worker processes
+            uvicorn.run("rebo_fold.server.app:create_app", factory=True, host=host, port=port, workers=workers,
+                        log_level="warning")
+        else:
+            config = uvicorn.Config("rebo_fold.server.app:create_app", factory=True, log_level="warning")
+            uvicorn.Server(config).run(sockets=[sock])
+    except KeyboardInterrupt:       # uvicorn shuts down on Ctrl-C, then raises it again for the caller
+        pass
     typer.echo("rebo: server stopped", err=True)

@@ -8,12 +8,13 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException
 
 from .. import __version__
 from ..errors import SpecError
 from . import api, page
 from .cache import ResultCache
-from .errors import body, on_request_error, on_spec_error, spec_error_body
+from .errors import body, on_http_error, on_request_error, on_spec_error, spec_error_body
 from .replies import NoSuchFile
 
 MAX_BODY_BYTES = 1 << 20        # a design is a few hundred bytes; calibration tables a few kB
@@ -78,6 +79,7 @@ def create_app(cache_bytes: int = 256 * 2**20) -> FastAPI:
     app.add_exception_handler(NoSuchFile, _on_missing_file)
     app.add_exception_handler(SpecError, on_spec_error)
     app.add_exception_handler(RequestValidationError, on_request_error)
+    app.add_exception_handler(HTTPException, on_http_error)
     app.include_router(api.router)
     page.mount(app)
     app.add_middleware(BodyLimit)

@@ -19,6 +19,7 @@ from typing import Any
 from fastapi import Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException
 
 from ..errors import SpecError
 from ..jobs.inputs import FLAG_NAMES
@@ -118,3 +119,15 @@ async def on_spec_error(request: Request, exc: Exception) -> JSONResponse:
 async def on_request_error(request: Request, exc: Exception) -> JSONResponse:
     assert isinstance(exc, RequestValidationError)
     return JSONResponse(request_error_body(exc), status_code=422)
+
+
+async def on_http_error(request: Request, exc: Exception) -> JSONResponse:
+    """FastAPI's own refusals in the same shape: a body it cannot parse (400, answered as 422 like every
+    other bad body), an unknown path (404) or method (405)."""
+    assert isinstance(exc, HTTPException)
+    status = 422 if exc.status_code == 400 else exc.status_code
+    where = "body" if exc.status_code == 400 else "path"
+    detail = str(exc.detail).rstrip(".")
+    message = f"is not JSON this API can read ({detail})" if where == "body" else f"{request.url.path}: {detail}"
+    found = body(where, message, "a JSON object (see /openapi.json)" if where == "body" else "/docs", where)
+    return JSONResponse({**found, "errors": [found]}, status_code=status, headers=getattr(exc, "headers", None))

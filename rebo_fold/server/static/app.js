@@ -7,7 +7,7 @@ const BUSY_AFTER_MS = 100;    // show "working" only for what takes longer than 
 const PART_COLOURS = { single: "#4f83c2", outer: "#4f83c2", inner: "#e08a3c" };
 
 const state = { fields: [], presets: {}, presetRows: [], models: [], generation: 0, pending: 0, busyTimer: null,
-                kind: "single" };
+                kind: "single", scheduled: false };
 const $ = (sel) => document.querySelector(sel);
 
 // ------------------------------------------------------------------ talking to the API
@@ -29,7 +29,7 @@ async function apiJson(path, body) { return (await api(path, body)).json(); }
 function working(delta) {
   state.pending += delta;
   clearTimeout(state.busyTimer);
-  if (state.pending > 0) {
+  if (state.pending > 0 || state.scheduled) {
     document.body.dataset.state = "busy";
     state.busyTimer = setTimeout(() => { $("#busy").hidden = false; }, BUSY_AFTER_MS);
   } else {
@@ -328,9 +328,15 @@ function showStiffness(answers) {
 // ------------------------------------------------------------------ one update
 
 let timer = null;
-function changed() { clearTimeout(timer); timer = setTimeout(update, DEBOUNCE_MS); }
+function changed() {
+  clearTimeout(timer);
+  state.scheduled = true;                 // busy from the first move, so nobody reads a stale picture
+  document.body.dataset.state = "busy";
+  timer = setTimeout(update, DEBOUNCE_MS);
+}
 
 async function update() {
+  state.scheduled = false;
   const generation = ++state.generation;
   const design = requestDesign();
   showCommand(design);

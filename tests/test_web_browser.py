@@ -1,0 +1,226 @@
+"""The designer page in a real headless Chromium (Debian's ``chromium`` driven by Playwright).
+
+These tests are required, not optional: without the browser they fail with
+the line that says how to install it (``.ci/run`` does).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import io
+import json
+import zipfile
+from pathlib import Path
+from urllib.parse import urlparse
+
+import ezdxf
+import pytest
+from typer.testing import CliRunner
+
+from rebo_fold.cli import app as cli_app
+from rebo_fold.server.background import serve_in_background
+
+ROOT = Path(__file__).resolve().parent.parent
+_spec = importlib.util.spec_from_file_location("web_designer", ROOT / "examples" / "web_designer.py")
+assert _spec and _spec.loader
+designer = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(designer)
+
+
+@pytest.fixture(scope="module")
+def url():
+    with serve_in_background() as base:
+        yield base
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    try:
+        designer.chromium_path()
+    except RuntimeError as exc:
+        pytest.fail(str(exc))
+    with sync_playwright() as playwright:
+        context = designer.launch(playwright)
+        yield context
+        context.close()
+
+
+class Watched:
+    """A page with every console message, page error and request it made."""
+
+    def __init__(self, page, base: str) -> None:
+        self.page, self.base = page, base
+        self.console: list[tuple[str, str]] = []
+        self.errors: list[str] = []
+        self.requests: list[str] = []
+        page.on("console", lambda m: self.console.append((m.type, m.text)))
+        page.on("pageerror", lambda e: self.errors.append(str(e)))
+        page.on("request", lambda r: self.requests.append(r.url))
+
+    def console_errors(self) -> list[str]:
+        return [text for kind, text in self.console if kind == "error"] + self.errors
+
+    def foreign_requests(self) -> list[str]:
+        here = urlparse(self.base).netloc
+        return [u for u in self.requests if urlparse(u).scheme not in ("blob", "data") and urlparse(u).netloc != here]
+
+
+@pytest.fixture
+def watched(browser, url):
+    page = browser.new_page()
+    w = Watched(page, url)
+    designer.open_designer(page, url)
+    yield w
+    page.close()
+
+
+def single_layer(page, cone_angle: float = 35.0) -> None:
+    """Switch the page to one layer (the specimen preset) and wait for it to draw."""
+    page.select_option("#preset", "specimen-35")
+    designer.wait_idle(page)
+    if cone_angle != 35.0:
+        page.fill("#f-shared-cone_angle_deg", str(cone_angle))
+        page.wait_for_timeout(50)
+        designer.wait_idle(page)
+
+
+def stiffness_of(page) -> float:
+    return float(page.get_attribute("#stiffness [data-stiffness]", "data-stiffness"))
+
+
+def pattern_lines(page) -> str:
+    return page.eval_on_selector("#patterns", "el => [...el.querySelectorAll('line, path, polyline')]"
+                                              ".map(l => l.outerHTML).join('')")
+
+
+def test_the_page_loads_the_juggler_with_everything_drawn_and_nothing_from_outside(watched, tmp_path):
+    page = watched.page
+    assert page.get_attribute("#status", "class") == "status ok"
+    assert page.eval_on_selector_all("#patterns figure", "fs => fs.map(f => f.dataset.part)") == ["outer", "inner"]
+    legend = page.eval_on_selector_all("#legend [data-operation]", "xs => xs.map(x => x.dataset.operation)")
+    assert {"cut", "mountain", "valley"} <= set(legend)
+    assert page.inner_text("#derived").count("80.0") == 2                       # rest length of both layers
+    assert stiffness_of(page) == pytest.approx(1036.6, abs=0.05)
+    assert page.locator("#fold3d .gl-container canvas, #fold3d canvas").count() >= 1
+    assert "rebo pattern --preset juggler" in page.inner_text("#command")
+    assert watched.foreign_requests() == []
+    assert watched.console_errors() == []
+    shot = designer.screenshot(page, tmp_path / "web-designer.png")
+    assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 50_000
+
+
+def test_dragging_the_cone_angle_slider_redraws_the_pattern_and_the_stiffness(watched):
+    page = watched.page
+    single_layer(page)
+    before = (pattern_lines(page), stiffness_of(page), page.input_value("#f-shared-cone_angle_deg"))
+    slider = page.locator("#f-shared-cone_angle_deg-slider")
+    box = slider.bounding_box()
+    page.mouse.move(box["x"] + box["width"] * 0.375, box["y"] + box["height"] / 2)   # about the 35 deg thumb
+    page.mouse.down()
+    for step in range(1, 6):                           # a real drag: several input events, one debounced update
+        page.mouse.move(box["x"] + box["width"] * (0.375 - 0.02 * step), box["y"] + box["height"] / 2)
+    page.mouse.up()
+    page.wait_for_timeout(50)
+    designer.wait_idle(page)
+    angle = float(page.input_value("#f-shared-cone_angle_deg"))
+    assert angle < 35.0
+    after = (pattern_lines(page), stiffness_of(page))
+    assert after[0] != before[0]
+    assert after[1] < before[1]                                  # the paper's law: stiffer with the cone angle
+    expected = 16.0571 * angle - 43.7143                          # K for the specimen geometry
+    assert after[1] == pytest.approx(expected, abs=0.05)
+    assert watched.console_errors() == []
+
+
+def test_an_infeasible_spec_shows_the_message_and_the_nearest_feasible_value(watched, url):
+    import httpx
+
+    page = watched.page
+    single_layer(page, cone_angle=5)
+    status = page.locator("#status")
+    assert status.get_attribute("class") == "status bad"
+    expected = httpx.post(url + "api/info", json={"cone_angle_deg": 5, "base_side_mm": 20, "tuck_mm": 6}).json()
+    assert expected["message"] in status.inner_text()
+    assert page.inner_text("#status .feasible") == f"Nearest feasible: {expected['feasible']}"
+    assert page.locator('.field.invalid[data-field="cone_angle_deg"]').count() == 1
+    page.fill("#f-shared-cone_angle_deg", "30")                       # and back to a spring that folds
+    page.wait_for_timeout(50)
+    designer.wait_idle(page)
+    assert status.get_attribute("class") == "status ok"
+
+
+def test_the_dxf_button_downloads_the_cli_dxf(watched, tmp_path, monkeypatch):
+    page = watched.page
+    single_layer(page, cone_angle=32)
+    with page.expect_download() as info:
+        page.click('button[data-download="pattern:dxf"]')
+    download = info.value
+    assert download.suggested_filename == "rebo-single.dxf"      # a changed preset: the CLI's default stem
+    saved = tmp_path / "page.dxf"
+    download.save_as(saved)
+    doc = ezdxf.readfile(saved)
+    assert doc.header["$INSUNITS"] == 4
+    assert not doc.audit().has_errors
+    monkeypatch.chdir(tmp_path)
+    res = CliRunner().invoke(cli_app, ["pattern", "--cone-angle", "32", "--tuck", "6", "--format", "dxf",
+                                       "--out", "cli"])
+    assert res.exit_code == 0, res.output
+    assert saved.read_bytes() == (tmp_path / "cli" / "rebo-single.dxf").read_bytes()
+
+
+def test_the_zip_bundle_shows_busy_and_is_the_cli_zip(watched, tmp_path, monkeypatch):
+    page = watched.page
+    with page.expect_download(timeout=120000) as info:
+        page.click('button[data-download="build:zip"]')
+        page.wait_for_selector("#busy", state="visible")          # a build takes seconds: the page says so
+    assert info.value.suggested_filename == "juggler.zip"
+    saved = tmp_path / "page.zip"
+    info.value.save_as(saved)
+    designer.wait_idle(page)
+    assert page.is_hidden("#busy")
+    monkeypatch.chdir(tmp_path)
+    res = CliRunner().invoke(cli_app, ["build", "--preset", "juggler", "--zip", "--out", "cli"])
+    assert res.exit_code == 0, res.output
+    assert saved.read_bytes() == (tmp_path / "cli" / "juggler.zip").read_bytes()
+    with zipfile.ZipFile(io.BytesIO(saved.read_bytes())) as zf:
+        manifest = json.loads(zf.read("juggler/manifest.json"))
+    assert manifest["units"]["length"] == "mm"
+
+
+def test_the_folded_spring_rotates_without_console_errors(watched):
+    page = watched.page
+    eye = "() => ({...document.getElementById('fold3d')._fullLayout.scene.camera.eye})"
+    before = page.evaluate(eye)
+    view = page.locator("#fold3d")
+    view.scroll_into_view_if_needed()                   # the mouse reaches only what is on screen
+    box = view.bounding_box()
+    cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(cx, cy)
+    page.mouse.down()
+    for step in range(1, 11):
+        page.mouse.move(cx + 15 * step, cy + 4 * step)
+    page.mouse.up()
+    page.wait_for_timeout(200)
+    after = page.evaluate(eye)
+    assert after != before
+    # the rotation survives the next update (the view keeps the user's camera)
+    page.fill("#f-shared-n_layers", "9")
+    page.wait_for_timeout(50)
+    designer.wait_idle(page)
+    kept = page.evaluate(eye)
+    assert kept == pytest.approx(after)
+    assert watched.console_errors() == []
+
+
+def test_the_api_docs_render_offline(browser, url):
+    page = browser.new_page()
+    w = Watched(page, url)
+    page.goto(url + "docs")
+    page.wait_for_selector(".swagger-ui .info .title", timeout=30000)
+    assert "rebo_fold" in page.inner_text(".swagger-ui .info .title")
+    assert page.locator(".opblock-summary-path").filter(has_text="/api/pattern").count() >= 1
+    assert w.foreign_requests() == []
+    assert w.console_errors() == []
+    page.close()

@@ -1,0 +1,123 @@
+"""`rebo serve` as a user runs it: a process on loopback that prints its URL, writes nothing, stops on Ctrl-C."""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import httpx
+import pytest
+from typer.testing import CliRunner
+
+from rebo_fold.cli import app as cli_app
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# one request per endpoint, files included, so every job that could write something runs
+EVERY_ENDPOINT = [
+    ("GET", "/", None), ("GET", "/docs", None), ("GET", "/openapi.json", None), ("GET", "/api/fields", None),
+    ("GET", "/api/presets", None), ("GET", "/api/models", None), ("GET", "/vendor/plotly.min.js", None),
+    ("POST", "/api/info", {"preset": "juggler"}),
+    ("POST", "/api/pattern/files/juggler-outer.png", {"preset": "juggler", "formats": ["svg", "dxf", "fold", "png"]}),
+    ("POST", "/api/fold", {"preset": "juggler-inner", "inline": True}),
+    ("POST", "/api/fold/mesh", {"cone_angle_deg": 30}),
+    ("POST", "/api/preview", {"preset": "juggler"}),
+    ("POST", "/api/stiffness/files/force_stroke.png", {"preset": "juggler", "plot": True}),
+    ("POST", "/api/design", {"stiffness_N_per_m": 900, "patterns": True}),
+    ("POST", "/api/build/files/juggler.zip", {"preset": "juggler"}),
+    ("POST", "/api/workspace", {"files": True}),
+    ("POST", "/api/info", {"cone_angle_deg": 5}),
+]
+
+
+def snapshot(folder: Path) -> dict[str, tuple[int, int]]:
+    return {str(p.relative_to(folder)): (p.stat().st_size, p.stat().st_mtime_ns)
+            for p in folder.rglob("*") if p.is_file() and ".git" not in p.parts and ".pytest_cache" not in p.parts}
+
+
+def start(args: list[str], cwd: Path, env: dict[str, str]) -> tuple[subprocess.Popen, str]:
+    proc = subprocess.Popen([sys.executable, "-m", "rebo_fold", "serve", *args], cwd=cwd, env=env,
+                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    assert proc.stderr is not None
+    line = proc.stderr.readline()
+    found = re.search(r"at (http://\S+/) ", line)
+    assert found, f"no URL printed: {line!r}"
+    url = found.group(1)
+    deadline = time.monotonic() + 60
+    while True:
+        try:
+            httpx.get(url + "api/fields", timeout=2)
+            return proc, url
+        except httpx.TransportError:
+            assert proc.poll() is None and time.monotonic() < deadline, "the server did not come up"
+            time.sleep(0.2)
+
+
+def stop(proc: subprocess.Popen) -> str:
+    proc.send_signal(signal.SIGINT)                      # what Ctrl-C sends
+    try:
+        _, rest = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise
+    assert proc.returncode == 0, rest
+    return rest
+
+
+def test_serve_answers_every_endpoint_and_writes_nothing_outside_temporary_folders(tmp_path):
+    cwd, home, tmp = (tmp_path / name for name in ("cwd", "home", "tmp"))
+    for folder in (cwd, home, tmp):
+        folder.mkdir()
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("XDG_", "MPLCONFIGDIR"))}
+    env.update(HOME=str(home), TMPDIR=str(tmp), PYTHONPATH=str(ROOT), PYTHONDONTWRITEBYTECODE="1",
+               MPLBACKEND="Agg")
+    repo_before = snapshot(ROOT)
+    proc, url = start(["--port", "0"], cwd, env)
+    try:
+        assert url.startswith("http://127.0.0.1:")            # loopback unless told otherwise
+        with httpx.Client(base_url=url, timeout=120) as http:
+            for method, path, body in EVERY_ENDPOINT:
+                reply = http.request(method, path, json=body)
+                assert reply.status_code == (422 if body == {"cone_angle_deg": 5} else 200), (path, reply.text[:300])
+    finally:
+        rest = stop(proc)
+    assert "server stopped" in rest
+    assert list(cwd.iterdir()) == []
+    assert snapshot(ROOT) == repo_before
+    assert list(tmp.rglob("*")) == []
+    # libraries may keep caches in HOME (matplotlib's font list); nothing else may appear there
+    stray = [p for p in home.rglob("*") if p.is_file() and p.relative_to(home).parts[0] not in (".cache", ".config")]
+    assert stray == []
+
+
+def test_a_port_in_use_is_one_line_and_exit_2():
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        res = CliRunner().invoke(cli_app, ["serve", "--port", str(port)])
+    assert res.exit_code == 2
+    assert res.output.startswith(f"rebo: error: --port: cannot listen on 127.0.0.1:{port}")
+    assert len(res.output.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("args,words", [(["--port", "70000"], "--port: = 70000"),
+                                        (["--workers", "0"], "--workers: = 0"),
+                                        (["--workers", "2", "--port", "0"], "needs --workers 1")])
+def test_bad_serve_flags_are_refused(args, words):
+    res = CliRunner().invoke(cli_app, ["serve", *args])
+    assert res.exit_code == 2 and words in res.output
+
+
+def test_rebo_help_does_not_load_the_server():
+    code = ("import sys; from typer.testing import CliRunner; from rebo_fold.cli import app; "
+            "r = CliRunner().invoke(app, ['--help']); assert 'serve' in r.output, r.output; "
+            "print(sorted(m for m in ('fastapi', 'uvicorn', 'pydantic', 'plotly') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
