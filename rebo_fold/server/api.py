@@ -1,7 +1,8 @@
 """The HTTP API: each route parses its request, calls the command's job (through the cache) and replies.
 
-Routes are plain functions, so FastAPI runs them on its worker threads and
-a slow job never stalls the server.  Every job is called as the CLI calls
+A request answered before is answered again from the cache on the event
+loop; any other is validated and computed on a worker thread, so a slow job
+never stalls the server.  Every job is called as the CLI calls
 it, with the CLI's defaults and never with ``allow_large``: the work bounds
 (``jobs.bounds``) hold here as they do on the command line.  A job that makes
 files has two routes: ``POST /api/JOB`` answers with the report and the file
@@ -11,10 +12,13 @@ list, ``POST /api/JOB/files/{path}`` with one file's bytes.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from typing import Any
 
 from fastapi import APIRouter, Request
+from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import JSONResponse, Response
+from pydantic import BaseModel
 
 from .. import jobs
 from ..formats.strict_json import json_ready
@@ -60,7 +64,20 @@ def design_of(body: DesignIn) -> tuple[Design, str]:
 
 
 def run(request: Request, job: str, inputs: dict[str, Any], call: Any) -> JobResult[Any]:
+    """The job's result for its validated inputs: from the cache, or computed once (on a worker thread)."""
     return cache(request).get(cache_key(job, inputs), call)
+
+
+async def answer(request: Request, job: str, body: BaseModel,
+                 resolve: Callable[[Any, Request], JobResult[Any]]) -> JobResult[Any]:
+    """``resolve(body, request)``: straight from the cache when this exact request was answered before,
+    else validated and computed on a worker thread, so the event loop never waits for a job."""
+    seen = f"{job}@{body.model_dump_json()}"
+    result = cache(request).peek(seen)
+    if result is None:
+        result = await run_in_threadpool(resolve, body, request)
+        cache(request).put(seen, result)
+    return result
 
 
 # --------------------------------------------------------------------------- catalogue
@@ -95,10 +112,13 @@ def models() -> JSONResponse:
 # --------------------------------------------------------------------------- flat pattern
 
 @router.post("/info", summary="Every derived quantity of a design (as `rebo info --json`)", responses=ERROR)
-def info(body: DesignIn, request: Request) -> JSONResponse:
+async def info(body: DesignIn, request: Request) -> JSONResponse:
+    return job_reply(await answer(request, "info", body, _info), feasible=True)
+
+
+def _info(body: DesignIn, request: Request) -> JobResult[Any]:
     design, _ = design_of(body)
-    result = run(request, "info", {"design": design.to_dict()}, lambda: jobs.info(design))
-    return job_reply(result, feasible=True)
+    return run(request, "info", {"design": design.to_dict()}, lambda: jobs.info(design))
 
 
 def _pattern(body: PatternIn, request: Request) -> JobResult[Any]:
@@ -115,14 +135,14 @@ def _pattern(body: PatternIn, request: Request) -> JobResult[Any]:
 
 
 @router.post("/pattern", summary="Crease patterns: SVG, DXF, FOLD, PNG (as `rebo pattern`)", responses=ERROR)
-def pattern(body: PatternIn, request: Request) -> JSONResponse:
-    return job_reply(_pattern(body, request), body.inline)
+async def pattern(body: PatternIn, request: Request) -> JSONResponse:
+    return job_reply(await answer(request, "pattern", body, _pattern), body.inline)
 
 
 @router.post("/pattern/files/{path:path}", summary="One file of `rebo pattern`", response_class=Response,
              responses=ERROR)
-def pattern_file(path: str, body: PatternIn, request: Request) -> Response:
-    return file_reply(_pattern(body, request), path)
+async def pattern_file(path: str, body: PatternIn, request: Request) -> Response:
+    return file_reply(await answer(request, "pattern", body, _pattern), path)
 
 
 # --------------------------------------------------------------------------- folded
@@ -138,24 +158,24 @@ def _fold(body: FoldIn, request: Request) -> JobResult[Any]:
 
 @router.post("/fold", summary="Folded meshes, solids, FOLD, previews and measurements (as `rebo fold`)",
              responses=ERROR)
-def fold(body: FoldIn, request: Request) -> JSONResponse:
-    return job_reply(_fold(body, request), body.inline)
+async def fold(body: FoldIn, request: Request) -> JSONResponse:
+    return job_reply(await answer(request, "fold", body, _fold), body.inline)
 
 
 @router.post("/fold/files/{path:path}", summary="One file of `rebo fold`", response_class=Response,
              responses=ERROR)
-def fold_file(path: str, body: FoldIn, request: Request) -> Response:
-    return file_reply(_fold(body, request), path)
+async def fold_file(path: str, body: FoldIn, request: Request) -> Response:
+    return file_reply(await answer(request, "fold", body, _fold), path)
 
 
 @router.post("/fold/mesh", summary="The folded rest state as arrays for a 3D view (mm, z = tube axis)",
              responses=ERROR)
-def fold_mesh(body: MeshIn, request: Request) -> JSONResponse:
+async def fold_mesh(body: MeshIn, request: Request) -> JSONResponse:
     from ..choices import FoldFormat
 
     # the same job as `rebo fold --format glb --no-solid --no-preview`, so its GLB download is this mesh
     fold_body = FoldIn(**body.model_dump(), formats=[FoldFormat.GLB], solid=False, preview=False)
-    result = _fold(fold_body, request)
+    result = await answer(request, "fold", fold_body, _fold)
     layers = []
     for layer in result.values.folded.layers:
         kind, _ = layer.face_kinds()
@@ -174,14 +194,14 @@ def _preview(body: PreviewIn, request: Request) -> JobResult[Any]:
 
 
 @router.post("/preview", summary="A PNG of the folded rest state (as `rebo preview`)", responses=ERROR)
-def preview(body: PreviewIn, request: Request) -> JSONResponse:
-    return job_reply(_preview(body, request))
+async def preview(body: PreviewIn, request: Request) -> JSONResponse:
+    return job_reply(await answer(request, "preview", body, _preview))
 
 
 @router.post("/preview/files/{path:path}", summary="The PNG of `rebo preview`", response_class=Response,
              responses=ERROR)
-def preview_file(path: str, body: PreviewIn, request: Request) -> Response:
-    return file_reply(_preview(body, request), path)
+async def preview_file(path: str, body: PreviewIn, request: Request) -> Response:
+    return file_reply(await answer(request, "preview", body, _preview), path)
 
 
 # --------------------------------------------------------------------------- stiffness
@@ -217,16 +237,16 @@ def _stiffness(body: StiffnessIn, request: Request) -> JobResult[Any]:
 
 @router.post("/stiffness", summary="Predicted stiffness and force-stroke curve (as `rebo stiffness --json`)",
              responses=ERROR)
-def stiffness(body: StiffnessIn, request: Request) -> JSONResponse:
-    result = _stiffness(body, request)
+async def stiffness(body: StiffnessIn, request: Request) -> JSONResponse:
+    result = await answer(request, "stiffness", body, _stiffness)
     stroke, force = result.values.curve.sample(body.curve_points)
     return job_reply(result, curve_samples={"stroke_mm": stroke, "force_N": force})
 
 
 @router.post("/stiffness/files/{path:path}", summary="The force-stroke plot (with plot = true)",
              response_class=Response, responses=ERROR)
-def stiffness_file(path: str, body: StiffnessIn, request: Request) -> Response:
-    return file_reply(_stiffness(body, request), path)
+async def stiffness_file(path: str, body: StiffnessIn, request: Request) -> Response:
+    return file_reply(await answer(request, "stiffness", body, _stiffness), path)
 
 
 def _design(body: DesignTargetIn, request: Request) -> JobResult[Any]:
@@ -244,14 +264,14 @@ def _design(body: DesignTargetIn, request: Request) -> JobResult[Any]:
 
 @router.post("/design", summary="Springs for a target stiffness, ranked (as `rebo design --json`)",
              responses=ERROR)
-def design(body: DesignTargetIn, request: Request) -> JSONResponse:
-    return job_reply(_design(body, request), body.inline)
+async def design(body: DesignTargetIn, request: Request) -> JSONResponse:
+    return job_reply(await answer(request, "design", body, _design), body.inline)
 
 
 @router.post("/design/files/{path:path}", summary="A pattern file of the picked design (with patterns = true)",
              response_class=Response, responses=ERROR)
-def design_file(path: str, body: DesignTargetIn, request: Request) -> Response:
-    return file_reply(_design(body, request), path)
+async def design_file(path: str, body: DesignTargetIn, request: Request) -> Response:
+    return file_reply(await answer(request, "design", body, _design), path)
 
 
 # --------------------------------------------------------------------------- fabrication
@@ -270,14 +290,14 @@ def _build(body: BuildIn, request: Request) -> JobResult[Any]:
 
 @router.post("/build", summary="Every part nested on the cutter's sheets (as `rebo build`; zip on by default)",
              responses=ERROR)
-def build(body: BuildIn, request: Request) -> JSONResponse:
-    return job_reply(_build(body, request), body.inline)
+async def build(body: BuildIn, request: Request) -> JSONResponse:
+    return job_reply(await answer(request, "build", body, _build), body.inline)
 
 
 @router.post("/build/files/{path:path}", summary="One file of `rebo build`, e.g. the zip bundle",
              response_class=Response, responses=ERROR)
-def build_file(path: str, body: BuildIn, request: Request) -> Response:
-    return file_reply(_build(body, request), path)
+async def build_file(path: str, body: BuildIn, request: Request) -> Response:
+    return file_reply(await answer(request, "build", body, _build), path)
 
 
 # --------------------------------------------------------------------------- juggler
@@ -295,14 +315,14 @@ def _workspace(body: WorkspaceIn, request: Request) -> JobResult[Any]:
 
 
 @router.post("/workspace", summary="The juggler's workspace (as `rebo workspace --json`)", responses=ERROR)
-def workspace(body: WorkspaceIn, request: Request) -> JSONResponse:
-    return job_reply(_workspace(body, request), body.inline)
+async def workspace(body: WorkspaceIn, request: Request) -> JSONResponse:
+    return job_reply(await answer(request, "workspace", body, _workspace), body.inline)
 
 
 @router.post("/workspace/files/{path:path}", summary="One file of `rebo workspace --out` (with files = true)",
              response_class=Response, responses=ERROR)
-def workspace_file(path: str, body: WorkspaceIn, request: Request) -> Response:
-    return file_reply(_workspace(body, request), path)
+async def workspace_file(path: str, body: WorkspaceIn, request: Request) -> Response:
+    return file_reply(await answer(request, "workspace", body, _workspace), path)
 
 
 @router.get("/cache", summary="Entries, bytes, hits and misses of the result cache")

@@ -24,7 +24,7 @@ def serve_in_background(app: Any = None, host: str = "127.0.0.1", startup_s: flo
 
     from .app import create_app
 
-    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM, socket.IPPROTO_TCP)   # so asyncio sets TCP_NODELAY
     sock.bind((host, 0))
     port = sock.getsockname()[1]
     server = uvicorn.Server(uvicorn.Config(app or create_app(), log_level="warning"))

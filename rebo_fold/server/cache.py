@@ -6,7 +6,9 @@ pure functions of their validated values, so the answer is kept.  The key is
 the job's name and its inputs as canonical JSON (after validation, so two
 spellings of one design share an entry).  Entries are dropped least recently
 used first once their bytes pass ``max_bytes``.  Concurrent requests for one
-key wait for the one computation instead of repeating it.
+key wait for the one computation instead of repeating it.  The server also
+keeps each answer under the raw request (``peek``/``put``), so a repeat is
+answered without validating or leaving the event loop.
 """
 
 from __future__ import annotations
@@ -66,6 +68,22 @@ class ResultCache:
             self._keep(key, result)
         mine.set_result(result)
         return result
+
+    def peek(self, key: str) -> JobResult[Any] | None:
+        """The result kept for ``key`` (counted as a hit), or None; never computes."""
+        with self._lock:
+            entry = self._entries.get(key)
+            if entry is None:
+                return None
+            self._entries.move_to_end(key)
+            self.hits += 1
+            return entry[0]
+
+    def put(self, key: str, result: JobResult[Any]) -> None:
+        """Keep ``result`` under a second key too (its bytes are counted again: an upper bound)."""
+        with self._lock:
+            if key not in self._entries:
+                self._keep(key, result)
 
     def _keep(self, key: str, result: JobResult[Any]) -> None:
         size = result_size(result)

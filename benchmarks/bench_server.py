@@ -1,0 +1,119 @@
+"""Load on `rebo serve`: 20 concurrent clients at the pattern and stiffness endpoints, on loopback.
+
+Run: python benchmarks/bench_server.py [--requests 1000] [--clients 20] [--workers 1,2]
+Prints throughput, p50/p99 latency and errors per scenario; never asserts.
+Goal (issue "web designer"): no errors, p99 under 250 ms for a pattern on a
+2-core machine.
+
+Each scenario fires ``--requests`` requests from ``--clients`` clients that
+each send one request after another.  "same" asks for one design every time
+(the page's repeats, a class on one preset: the cache answers); "distinct"
+asks for a new cone angle on every request, so every one is computed.  The
+server runs as its own process (``rebo serve``), the clients in this one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import os
+import re
+import signal
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import httpx
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def scenarios() -> list[tuple[str, str, object]]:
+    """(name, path, body for request i)."""
+    return [
+        ("pattern svg, same design", "/api/pattern", lambda i: {"preset": "juggler", "formats": ["svg"]}),
+        ("pattern svg, distinct designs", "/api/pattern",
+         lambda i: {"cone_angle_deg": 30 + i * 1e-4, "formats": ["svg"]}),
+        ("pattern svg+dxf+fold, distinct", "/api/pattern", lambda i: {"cone_angle_deg": 30 + i * 1e-4}),
+        ("stiffness, same design", "/api/stiffness", lambda i: {"preset": "juggler"}),
+        ("stiffness, distinct designs", "/api/stiffness", lambda i: {"cone_angle_deg": 30 + i * 1e-4, "tuck_mm": 6}),
+    ]
+
+
+def start_server(workers: int) -> tuple[subprocess.Popen, str]:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    port = "0" if workers == 1 else "8931"
+    proc = subprocess.Popen([sys.executable, "-m", "rebo_fold", "serve", "--port", port, "--workers", str(workers)],
+                            env=env, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    assert proc.stderr is not None
+    url = re.search(r"at (http://\S+/) ", proc.stderr.readline()).group(1)  # type: ignore[union-attr]
+    for _ in range(300):
+        try:
+            # warm every worker: imports and the first job of each kind
+            for _ in range(4 * workers):
+                httpx.post(url + "api/pattern", json={"cone_angle_deg": 29, "formats": ["svg"]}, timeout=30)
+                httpx.post(url + "api/stiffness", json={"cone_angle_deg": 29, "tuck_mm": 6}, timeout=30)
+            return proc, url
+        except httpx.TransportError:
+            time.sleep(0.2)
+    raise RuntimeError("server did not start")
+
+
+async def fire(url: str, path: str, body, requests: int, clients: int, offset: int) -> tuple[list[float], int, float]:
+    latencies: list[float] = []
+    errors = 0
+    counter = iter(range(requests))
+
+    async def client(http: httpx.AsyncClient) -> None:
+        nonlocal errors
+        for i in counter:
+            t0 = time.perf_counter()
+            try:
+                reply = await http.post(path, json=body(offset + i))
+                ok = reply.status_code == 200
+            except httpx.HTTPError:
+                ok = False
+            latencies.append(time.perf_counter() - t0)
+            errors += not ok
+
+    limits = httpx.Limits(max_connections=clients, max_keepalive_connections=clients)
+    async with httpx.AsyncClient(base_url=url, timeout=60, limits=limits) as http:
+        t0 = time.perf_counter()
+        await asyncio.gather(*(client(http) for _ in range(clients)))
+        wall = time.perf_counter() - t0
+    return latencies, errors, wall
+
+
+def percentile(values: list[float], q: float) -> float:
+    return statistics.quantiles(values, n=100, method="inclusive")[q - 1] if len(values) > 1 else values[0]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--requests", type=int, default=1000)
+    parser.add_argument("--clients", type=int, default=20)
+    parser.add_argument("--workers", default="1,2")
+    args = parser.parse_args()
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"{args.requests} requests per row from {args.clients} concurrent clients, loopback, "
+          f"{os.cpu_count()} CPU cores, load average before the run {load} (other work on the machine "
+          "shows in the tail)")
+    print(f"{'workers':>7}  {'scenario':<32} {'req/s':>7} {'p50 ms':>7} {'p99 ms':>7} {'max ms':>7} {'errors':>6}")
+    for workers in (int(w) for w in args.workers.split(",")):
+        proc, url = start_server(workers)
+        try:
+            for n, (name, path, body) in enumerate(scenarios()):
+                lat, errors, wall = asyncio.run(fire(url, path, body, args.requests, args.clients,
+                                                     offset=(workers * 10 + n) * args.requests))
+                ms = [1000 * x for x in lat]
+                print(f"{workers:>7}  {name:<32} {len(lat) / wall:7.0f} {percentile(ms, 50):7.1f} "
+                      f"{percentile(ms, 99):7.1f} {max(ms):7.1f} {errors:>6}", flush=True)
+        finally:
+            proc.send_signal(signal.SIGINT)
+            proc.wait(timeout=60)
+
+
+if __name__ == "__main__":
+    main()
