@@ -401,3 +401,20 @@ def test_the_cache_drops_the_least_recently_used_past_its_size():
     assert cache.stats()["hits"] == 1
     cache.get("a", lambda: one)                   # was dropped: computed again
     assert cache.stats()["misses"] == 4
+
+
+def test_the_page_and_the_docs_load_nothing_from_outside(client):
+    import re
+
+    from rebo_fold.server.page import STATIC
+
+    for page in ("/", "/docs"):
+        html = client.get(page).text
+        refs = re.findall(r'(?:src|href)="([^"]*)"', html) + re.findall(r"url: '([^']*)'", html)
+        assert refs, page
+        for ref in refs:
+            assert ref.startswith("data:") or (ref.startswith("/") and not ref.startswith("//")), (page, ref)
+            if not ref.startswith("data:"):
+                assert client.get(ref).status_code == 200, ref
+    for own in STATIC.iterdir():                        # the page's own script and stylesheet name no host
+        assert not re.search(r"(https?:)?//[\w.-]+\.\w+/", own.read_text()), own.name
