@@ -243,6 +243,8 @@ def cli_error(*args: str) -> str:
     ("stiffness", {"cone_angle_deg": 60}, ["stiffness", "--cone-angle", "60"]),
     ("design", {"stiffness_N_per_m": 1e6}, ["design", "--stiffness", "1e6"]),
     ("workspace", {"order": 0}, ["workspace", "--order", "0"]),
+    ("design", {"stiffness_N_per_m": 1000, "pick": 0}, ["design", "--stiffness", "1000", "--pick", "0"]),
+    ("design", {"stiffness_N_per_m": 1000, "top": 0}, ["design", "--stiffness", "1000", "--top", "0"]),
     ("pattern", {"n_sides": 64, "n_layers": 1000}, ["pattern", "--sides", "64", "--layers", "1000"]),
 ])
 def test_a_bad_value_gets_the_cli_words(client, tmp_path, monkeypatch, path, body, args):
@@ -418,3 +420,22 @@ def test_the_page_and_the_docs_load_nothing_from_outside(client):
                 assert client.get(ref).status_code == 200, ref
     for own in STATIC.iterdir():                        # the page's own script and stylesheet name no host
         assert not re.search(r"(https?:)?//[\w.-]+\.\w+/", own.read_text()), own.name
+
+
+def test_concurrent_requests_get_the_bytes_a_lone_request_gets():
+    """Jobs run on the server's worker threads side by side; none may disturb another's output."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import httpx
+
+    from rebo_fold.server.background import serve_in_background
+
+    bodies = [{"cone_angle_deg": 30 + i, "formats": ["svg", "dxf", "png"]} for i in range(6)]
+    with serve_in_background() as url:
+        def fetch(body):
+            return httpx.post(url + "api/pattern/files/rebo-single.png", json=body, timeout=120).content
+
+        with ThreadPoolExecutor(6) as pool:
+            together = list(pool.map(fetch, bodies))
+    with TestClient(create_app()) as alone:
+        assert together == [alone.post("/api/pattern/files/rebo-single.png", json=b).content for b in bodies]

@@ -126,8 +126,8 @@ class DesignTargetIn(Request):
     theta_rule: ThetaRule | None = None
     tolerance_percent: Float = 2.0
     grid_step_deg: Float = 1.0
-    top: Int = Field(8, ge=1, le=100)
-    pick: Int = Field(1, ge=1)
+    top: Int = Field(8, le=100, description="Designs listed (at most 100 over HTTP).")
+    pick: Int = Field(1, description="Rank of the design whose patterns are added.")
     model: str = "paper"
     patterns: bool = Field(False, description="Add the crease patterns of the picked design (like --out).")
     inline: bool = False
