@@ -61,29 +61,51 @@ def start_server(workers: int) -> tuple[subprocess.Popen, str]:
     raise RuntimeError("server did not start")
 
 
+async def post(reader: asyncio.StreamReader, writer: asyncio.StreamWriter, host: str, path: str,
+               body: bytes) -> int:
+    """One HTTP/1.1 POST on a kept-alive connection; the status code (the reply is read whole)."""
+    writer.write(f"POST {path} HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\n"
+                 f"Content-Length: {len(body)}\r\n\r\n".encode() + body)
+    await writer.drain()
+    head = await reader.readuntil(b"\r\n\r\n")
+    lines = head.decode("latin-1").split("\r\n")
+    length = next(int(v) for k, _, v in (line.partition(":") for line in lines[1:]) if k.lower() == "content-length")
+    await reader.readexactly(length)
+    return int(lines[0].split()[1])
+
+
 async def fire(url: str, path: str, body, requests: int, clients: int, offset: int) -> tuple[list[float], int, float]:
+    """``requests`` POSTs from ``clients`` connections, each sending its next request when the last is answered.
+
+    A bare asyncio client, so the client's own cost (httpx takes ~1.5 ms of CPU a request) does not
+    crowd the server on a 2-core machine."""
+    import json
+
+    host, port = url.split("//")[1].strip("/").split(":")
     latencies: list[float] = []
     errors = 0
     counter = iter(range(requests))
 
-    async def client(http: httpx.AsyncClient) -> None:
+    async def client() -> None:
         nonlocal errors
-        for i in counter:
-            t0 = time.perf_counter()
-            try:
-                reply = await http.post(path, json=body(offset + i))
-                ok = reply.status_code == 200
-            except httpx.HTTPError:
-                ok = False
-            latencies.append(time.perf_counter() - t0)
-            errors += not ok
+        reader, writer = await asyncio.open_connection(host, int(port))
+        try:
+            for i in counter:
+                data = json.dumps(body(offset + i)).encode()
+                t0 = time.perf_counter()
+                try:
+                    ok = await post(reader, writer, host, path, data) == 200
+                except (OSError, asyncio.IncompleteReadError):
+                    ok = False
+                    reader, writer = await asyncio.open_connection(host, int(port))
+                latencies.append(time.perf_counter() - t0)
+                errors += not ok
+        finally:
+            writer.close()
 
-    limits = httpx.Limits(max_connections=clients, max_keepalive_connections=clients)
-    async with httpx.AsyncClient(base_url=url, timeout=60, limits=limits) as http:
-        t0 = time.perf_counter()
-        await asyncio.gather(*(client(http) for _ in range(clients)))
-        wall = time.perf_counter() - t0
-    return latencies, errors, wall
+    t0 = time.perf_counter()
+    await asyncio.gather(*(client() for _ in range(clients)))
+    return latencies, errors, time.perf_counter() - t0
 
 
 def percentile(values: list[float], q: float) -> float:

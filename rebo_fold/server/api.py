@@ -75,7 +75,8 @@ async def answer(request: Request, job: str, body: BaseModel,
     seen = f"{job}@{body.model_dump_json()}"
     result = cache(request).peek(seen)
     if result is None:
-        result = await run_in_threadpool(resolve, body, request)
+        async with request.app.state.job_slots:
+            result = await run_in_threadpool(resolve, body, request)
         cache(request).put(seen, result)
     return result
 

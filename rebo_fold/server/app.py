@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
+import anyio
 from fastapi import FastAPI
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
@@ -18,6 +19,7 @@ from .errors import body, on_http_error, on_request_error, on_spec_error, spec_e
 from .replies import NoSuchFile
 
 MAX_BODY_BYTES = 1 << 20        # a design is a few hundred bytes; calibration tables a few kB
+JOB_SLOTS = 4                   # jobs computed at once per process (each holds its memory while it runs)
 
 
 class BodyLimit:
@@ -69,13 +71,16 @@ async def _on_missing_file(request: Any, exc: Exception) -> JSONResponse:
     return JSONResponse(spec_error_body(exc), status_code=404)
 
 
-def create_app(cache_bytes: int = 256 * 2**20) -> FastAPI:
+def create_app(cache_bytes: int = 256 * 2**20, job_slots: int = JOB_SLOTS) -> FastAPI:
     """The rebo_fold web app: the designer page at ``/``, the API under ``/api``, its schema at
     ``/openapi.json`` and an offline Swagger UI at ``/docs``."""
     app = FastAPI(title="rebo_fold", version=__version__, docs_url=None, redoc_url=None,
                   description="REBO origami springs over HTTP: the toolkit's jobs with the CLI's validation, "
                               "words and bytes. Units: mm, N, s, degrees (in every field name).")
     app.state.cache = ResultCache(cache_bytes)
+    # jobs are CPU-bound and share one interpreter lock: a few at a time finish sooner than twenty interleaved,
+    # and more than one lets a quick pattern pass a slow build
+    app.state.job_slots = anyio.Semaphore(job_slots)
     app.add_exception_handler(NoSuchFile, _on_missing_file)
     app.add_exception_handler(SpecError, on_spec_error)
     app.add_exception_handler(RequestValidationError, on_request_error)

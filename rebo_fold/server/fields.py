@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..jobs.inputs import FLAG_NAMES, PER_LAYER
-from ..pattern.spec import LIMITS, ReboSpec
+from ..pattern.spec import LIMITS, ReboSpec, ThetaRule
 
 
 @dataclass(frozen=True)
@@ -23,8 +23,8 @@ class SpecField:
     spec: str                    # name in ReboSpec and TOML: cone_angle
     unit: str                    # mm, deg or "" (a count)
     label: str                   # what the page shows
-    slider: tuple[float, float]  # range offered by the page's slider
-    step: float
+    slider: tuple[float, float] | None = None   # range offered by the page's slider (None: a choice)
+    step: float | None = None
 
 
 SPEC_FIELDS: tuple[SpecField, ...] = (
@@ -34,7 +34,7 @@ SPEC_FIELDS: tuple[SpecField, ...] = (
     SpecField("cone_angle_deg", "cone_angle", "deg", "cone angle β", (5, 85), 0.5),
     SpecField("base_side_mm", "base_side", "mm", "base side a", (5, 60), 0.5),
     SpecField("tuck_mm", "tuck", "mm", "tuck b", (0, 20), 0.5),
-    SpecField("theta_rule", "theta_rule", "", "trapezoid rule", (0, 0), 0),
+    SpecField("theta_rule", "theta_rule", "", "trapezoid rule"),
     SpecField("thickness_mm", "thickness", "mm", "sheet thickness t", (0.05, 1.0), 0.05),
     SpecField("glue_tab_mm", "glue_tab", "mm", "glue tab", (1, 15), 0.5),
 )
@@ -61,8 +61,8 @@ def field_table() -> list[dict[str, Any]]:
         row: dict[str, Any] = {"name": f.api, "spec_name": f.spec, "flag": FLAG_NAMES[f.spec], "unit": f.unit,
                                "label": f.label, "per_layer": f.spec in PER_LAYER,
                                "default": getattr(default, "value", default)}
-        if f.spec == "theta_rule":
-            row["choices"] = ["exact", "paper"]
+        if f.slider is None:
+            row["choices"] = [rule.value for rule in ThetaRule]
         else:
             row.update(integer=f.spec in ("n_sides", "n_layers"), slider_min=f.slider[0], slider_max=f.slider[1],
                        step=f.step, bounds=list(LIMITS.get(f.spec, (None, None))))
