@@ -237,6 +237,7 @@ def cli_error(*args: str) -> str:
     ("info", {"preset": "nope"}, ["info", "--preset", "nope"]),
     ("info", {"preset": "juggler", "cone_angle_deg": 30}, ["info", "--preset", "juggler", "--cone-angle", "30"]),
     ("info", {"n_sides": 2}, ["info", "--sides", "2"]),
+    ("info", {"preset": "juggler", "outer": {}, "inner": {}}, ["info", "--preset", "juggler", "--spec", "x.toml"]),
     ("info", {"cone_angle_deg": 1e308}, ["info", "--cone-angle", "1e308"]),
     ("info", {"n_layers": 10**30}, ["info", "--layers", str(10**30)]),
     ("pattern", {"kerf_mm": 5}, ["pattern", "--kerf", "5"]),
