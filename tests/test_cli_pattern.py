@@ -85,14 +85,15 @@ def test_work_beyond_the_bounds_is_refused_before_any_work(tmp_path):
         t = time.perf_counter()
         res = runner.invoke(app, [*args, "--out", str(out)])
         assert time.perf_counter() - t < 2.0, args            # refused from the estimate, not after the work
-        assert res.exit_code == 2 and res.output.startswith(f"rebo: error: {flag}: asks for"), res.output
+        assert res.exit_code == 2 and res.output.startswith(f"rebo: error: {flag}") and "asks for" in res.output
         assert "--allow-large" in res.output and not out.exists()
 
 
 def test_allow_large_lifts_the_bound(tmp_path, monkeypatch):
     from rebo_fold.jobs import bounds
 
-    monkeypatch.setattr(bounds, "PATTERN_CELLS", bounds.Bound("pattern cells", 10, "a test", "--layers"))
+    small = bounds.Bound("pattern cells", 10, "a test", "n_layers", "use fewer --layers")
+    monkeypatch.setattr(bounds, "PATTERN_CELLS", small)
     args = ["pattern", "--format", "dxf", "--out"]
     res = runner.invoke(app, [*args, str(tmp_path / "a")])
     assert res.exit_code == 2 and "asks for 48 pattern cells, more than the 10" in res.output

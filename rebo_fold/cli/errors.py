@@ -17,7 +17,7 @@ from ..errors import SpecError
 
 # field -> the option name, where the flag is not the field with dashes
 ALIASES = {"n_sides": "sides", "n_layers": "layers", "spring_stiffness": "stiffness", "perforation": "perforate",
-           "tolerance_percent": "tolerance", "target": "stiffness", "min_stroke": "stroke"}
+           "tolerance_percent": "tolerance", "target": "stiffness", "min_stroke": "stroke", "formats": "format"}
 ENVIRONMENT_FAULTS = (errno.EACCES, errno.EPERM, errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EIO)
 
 

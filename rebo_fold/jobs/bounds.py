@@ -21,34 +21,36 @@ class Bound:
     what: str            # what is counted, e.g. "pattern cells (sides x layers, all parts)"
     limit: int
     cost: str            # what the limit costs, e.g. "about 8 s and 35 MB"
-    flag: str            # the flag to change
-    remedy: str = ""     # what to change, if not "lower FLAG"
+    parameter: str       # the value to change (as a job names it; the CLI shows its flag)
+    remedy: str          # what to change, in the CLI's words
 
     def check(self, count: float, allow_large: bool = False, example: str | None = None) -> None:
         if allow_large or count <= self.limit:
             return
-        remedy = self.remedy or f"lower {self.flag}"
-        raise WorkTooLarge(self.flag, f"asks for {count:,.0f} {self.what}, more than the {self.limit:,} this "
+        remedy = self.remedy
+        raise WorkTooLarge(self.parameter, f"asks for {count:,.0f} {self.what}, more than the {self.limit:,} this "
                            f"command does ({self.cost} at the limit); {remedy}, or pass --allow-large "
                            "to run it anyway", example)
 
 
 # pattern cells: one grid cell is one face of a half-layer column; 24 x 200 (4800) takes about 2 s
 PATTERN_CELLS = Bound("pattern cells (sides x layers, summed over the parts)", 20000, "about 10 s and 35 MB",
-                      "--layers")
-PERFORATION_DASHES = Bound("perforation dashes", 300000, "about 10 s", "--perforate")
+                      "n_layers", "use fewer --layers or --sides")
+PERFORATION_DASHES = Bound("perforation dashes", 300000, "about 10 s", "perforation",
+                           "use longer --perforate cuts and bridges")
 # folded meshes and solids: 24 x 200 takes about 8 s
-FOLD_CELLS = Bound("folded cells (sides x layers, summed over the parts)", 5000, "about 10 s", "--layers")
+FOLD_CELLS = Bound("folded cells (sides x layers, summed over the parts)", 5000, "about 10 s", "n_layers",
+                   "use fewer --layers or --sides")
 # the cutter's sheets: a tiled page takes about 0.08 s; nesting thousands of copies takes long too
-TILED_PAGES = Bound("tiled PDF pages (per sheet of each material)", 150, "about 12 s", "--format",
+TILED_PAGES = Bound("tiled PDF pages (per sheet of each material)", 150, "about 12 s", "formats",
                     "use a smaller --bed or larger --paper, or leave tiled out of --format")
-BUILD_PARTS = Bound("part copies to nest", 2000, "about 20 s", "--count")
+BUILD_PARTS = Bound("part copies to nest", 2000, "about 20 s", "count", "use a lower --count")
 # the juggler: 1,000 bounces take about 1.3 s; a 200 x 200 mesh per face about 4 s; CSV rows cost 110 bytes
-JUGGLE_BOUNCES = Bound("bounces", 10000, "about 15 s", "--bounces")
+JUGGLE_BOUNCES = Bound("bounces", 10000, "about 15 s", "bounces", "use fewer --bounces")
 WORKSPACE_CELLS = Bound("workspace mesh cells (6 faces x resolution^2)", 6 * 200 ** 2, "about 4 s",
-                        "--mesh-resolution")
+                        "mesh_resolution", "use a lower --mesh-resolution")
 TRAJECTORY_SAMPLES = Bound("trajectory samples (duration x rate)", 200000, "about 2 s and 25 MB of CSV",
-                           "--rate")
+                           "rate", "use a lower --rate, --cycles or --period")
 
 
 def cells(design) -> int:

@@ -58,14 +58,20 @@ def load_spec_file(path: Path) -> Design:
 
 
 def resolve_design(preset: str | None = None, spec_file: Path | None = None,
-                   changes: dict[str, Any] | None = None) -> Design:
-    """The design a command works on, validated."""
+                   changes: dict[str, Any] | None = None, spec_data: dict[str, Any] | None = None) -> Design:
+    """The design a command works on, validated.
+
+    ``spec_data`` is what a spec file holds, already parsed (the server's JSON
+    body); it takes the place of ``spec_file``.
+    """
     from ..pattern.presets import preset as get_preset
 
     changes = changes or {}
-    if preset is not None and spec_file is not None:
+    if preset is not None and (spec_file is not None or spec_data is not None):
         raise SpecError("preset", "cannot be combined with a spec file", "one of them")
-    if spec_file is not None:
+    if spec_data is not None:
+        design = design_from_dict(spec_data)
+    elif spec_file is not None:
         design = load_spec_file(spec_file)
     elif preset is not None:
         design = get_preset(preset)          # an empty name is an unknown preset, not "no preset"

@@ -26,9 +26,13 @@ import numpy as np
 
 from ..errors import SpecError
 from ..tolerances import TOL
+from ..validate import number, whole
 from .layout import CLASSES, CreasePattern
 
 ENDS = ("bottom", "top")
+
+
+MIN_TAB = 1.0        # mm
 
 
 @dataclass(frozen=True)
@@ -43,17 +47,12 @@ class MountTabs:
     first_panel: int = 0
 
     def __post_init__(self) -> None:
-        if isinstance(self.count, bool) or not isinstance(self.count, (int, float)) or self.count != int(self.count):
-            raise SpecError("tabs.count", f"must be a whole number, got {self.count!r}", "tabs.count = 3")
-        object.__setattr__(self, "count", int(self.count))
-        if self.count < 1:
-            raise SpecError("tabs.count", f"= {self.count} must be at least 1 per end", "tabs.count = 3")
+        object.__setattr__(self, "count", whole(self.count, "tabs.count", 1, 64, example=3))
         for name in ("width", "length"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                raise SpecError(f"tabs.{name}", f"= {v!r} must be a positive number of mm",
-                                f"tabs.{name} = {getattr(MountTabs, name)}")
-            object.__setattr__(self, name, float(v))
+            # narrower or shorter than a millimetre a tab neither goes through a slot nor holds
+            value = number(getattr(self, name), f"tabs.{name}", MIN_TAB, 1000.0, unit="mm",
+                           example=getattr(MountTabs, name))
+            object.__setattr__(self, name, value)
         if isinstance(self.first_panel, bool) or not isinstance(self.first_panel, int) or self.first_panel < 0:
             raise SpecError("tabs.first_panel", f"= {self.first_panel!r} must be a panel number >= 0",
                             "tabs.first_panel = 0")
