@@ -1,0 +1,95 @@
+"""Every reproducer of the hostile-input report, exactly as it was run, now gets a clear answer.
+
+Each case ran into a traceback, a hang, a NaN in the output, a numpy warning
+or a file left behind; each is now refused in one line (exit 2, nothing
+written) or, where the input is fine, answered with files that parse.  The
+outcome is classified by the property suite's own checker.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from test_properties import run_and_classify
+from typer.testing import CliRunner
+
+from rebo_fold.cli import app
+
+REFUSED = [
+    # tracebacks
+    "pattern --preset specimen-25 --glue-tab 2.2250738585072014e-308 --out out",
+    "pattern --preset specimen-40 --base-side 18.096 --cone-angle 2.2250738585072014e-308 --sides 5 "
+    "--format svg,dxf,png,fold --profile print --part outer --out x",
+    "preview --cone-angle 5e-324 --views cut-away,isometric --part inner --out y",
+    "stiffness --cone-angle 5e-324",
+    "build --glue-tab 0 --sides 7 --cone-angle 1e-308 --bed 24x12in --profile print --gap 7.68905 --out out",
+    "design --stiffness 879 --stroke 1e99999 --tolerance 6.58 --out out/",
+    "trajectory circle --rate 1e308 --speed 7.88",
+    "trajectory circle --d 39.222 --rate 3.4e38",
+    "stiffness --preset juggler-outer --stacked 9223372036854775808 --plot f.png",
+    "stiffness --springs 9223372036854775808 --json",
+    "workspace --d 1e20 --order 21 --plot f.png",
+    # hangs
+    "pattern --perforate 0.01/0.01 --no-glue-marks --out out",
+    "pattern --preset specimen-30 --sides 12 --format svg,dxf,png --part both --perforate 0.01/0.01 --out o",
+    "build --bed 5000x5000 --profile laser --margin 28.56 --paper letter --out out",
+    "juggle --stiffness 1e-09 --separation rest-length",
+    # NaN in the output
+    "info --layers 15 --glue-tab 2.2250738585072014e-308 --json",
+    "build --glue-tab 1e-308 --out out",
+    # numpy warnings before the refusal
+    "design --stiffness 5e-324 --stroke -0.5 --tolerance 5.436",
+    "design --stiffness 1e-308 --stroke -0.5 --tolerance 5.436",
+    "design --stiffness 2.2250738585072014e-308 --stroke -0.5 --tolerance 5.436",
+    # a file left behind by a refusal
+    "workspace --mesh f.txt --plot deep/er/f.PNG",
+    # long, silent work: now estimated and refused
+    "pattern --sides 64 --layers 1000 --out out",
+    "trajectory circle --rate 1e7",
+    "juggle --bounces 100000",
+    "workspace --order 200 --mesh-resolution 400",
+    # messages that misled
+    "design --stiffness 1000 --tolerance 150",
+    "pattern --preset '' --out out",
+]
+
+
+@pytest.mark.parametrize("command", REFUSED)
+def test_reproducer_is_refused_in_one_line(command):
+    import shlex
+
+    t = time.perf_counter()
+    assert run_and_classify(shlex.split(command)) == "refused"
+    assert time.perf_counter() - t < 10.0, "refused from its estimate, not after the work"
+
+
+def test_a_spec_file_with_nan_or_inf_counts_is_refused(tmp_path):
+    for text, flag in (("n_sides = nan\n", "--sides (n_sides)"), ("n_layers = inf\n", "--layers (n_layers)")):
+        spec = tmp_path / "s.toml"
+        spec.write_text(text)
+        res = CliRunner().invoke(app, ["info", "--spec", str(spec)])
+        assert res.exit_code == 2 and res.stderr.startswith(f"rebo: error: {flag}: "), res.output
+
+
+def test_a_file_where_the_folder_goes_is_refused_before_any_work(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("x")
+    res = CliRunner().invoke(app, ["pattern", "--out", "afile/sub"])
+    assert res.exit_code == 2 and res.stderr.strip() == ("rebo: error: --out afile/sub: afile is a file, so no folder "
+                                                          "can be made below it")
+
+
+def test_tolerance_is_read_and_shown_in_percent():
+    res = CliRunner().invoke(app, ["design", "--stiffness", "1000", "--tolerance", "150"])
+    assert "outside (0, 50] %" in res.stderr and "try --tolerance 2" in res.stderr
+    res = CliRunner().invoke(app, ["design", "--stiffness", "1000", "--tolerance", "0.5"])
+    assert res.exit_code == 0 and "tolerance 0.5%" in res.stdout
+
+
+def test_refusals_name_the_flag_and_help_shows_switches_as_switches():
+    res = CliRunner().invoke(app, ["info", "--cone-angle", "95"])
+    assert res.stderr.startswith("rebo: error: --cone-angle: = 95 is outside [1, 89] deg; try --cone-angle 89")
+    help_text = CliRunner().invoke(app, ["pattern", "--help"]).output
+    force = next(line for line in help_text.splitlines() if "--force" in line)
+    assert "<bool>" not in force and "Overwrite" in force
