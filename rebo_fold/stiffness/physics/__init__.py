@@ -1,0 +1,1 @@
+"""Physics stiffness model (placeholder docstring replaced below)."""

@@ -1,0 +1,188 @@
+"""Global sparse system of one shell mesh: element matrices, crease springs and the rig.
+
+Every mesh node keeps its 6 DOFs; the faces meet only through the crease line
+springs of ``crease`` (zero-length, per unit length times each node's share of
+the crease), so nothing is tied by penalty or elimination.  The glue tab's
+elements sit on panel 0's own nodes (the mesh merges them).
+
+Unknowns are *reduced* DOFs, ``u_full = T @ u_red``, which carries the rig
+exactly: the bottom ring is held (translations; rotations too when the ends
+are clamped), the top ring follows one rigid plate -- axial stroke ``delta``
+and, when twist is free, a twist ``psi`` about the axis.
+
+Assembly is vectorised: one COO build over all (E, 18, 18) element matrices
+and all (P, 12, 12) crease springs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from ...errors import SpecError
+from . import crease
+from . import elements as el
+from .mesh import ShellMesh
+from .sheet import Sheet
+
+ENDS = ("clamped", "pinned")
+
+
+@dataclass(frozen=True)
+class Rig:
+    """How the test plates hold the spring: ``twist`` "held" or "free"; ``ends`` "clamped" or "pinned"
+    (pinned: the end rings may rotate about themselves, as a sheet pressed on a plate)."""
+
+    twist: str = "held"
+    ends: str = "clamped"
+
+    def __post_init__(self) -> None:
+        if self.twist not in ("held", "free"):
+            raise SpecError("twist", f"= {self.twist!r} must be 'held' or 'free'", "twist = held")
+        if self.ends not in ENDS:
+            raise SpecError("ends", f"= {self.ends!r} must be 'clamped' or 'pinned'", "ends = clamped")
+
+    def describe(self) -> str:
+        return (f"bottom ring held, top ring on a rigid plate moved axially; twist {self.twist}; "
+                f"end rings {self.ends}")
+
+
+@dataclass(eq=False)
+class System:
+    """The reduced linear system of one mesh, sheet and rig."""
+
+    mesh: ShellMesh
+    sheet: Sheet
+    rig: Rig = field(default_factory=Rig)
+
+    def __post_init__(self) -> None:
+        m = self.mesh
+        n = m.n_nodes
+        # unique crease pairs (the glue tab doubles some: two plies fold there, so their lengths add)
+        key = m.pair_a.astype(np.int64) * n + m.pair_b
+        _, first, inv = np.unique(key, return_index=True, return_inverse=True)
+        self.pa, self.pb = m.pair_a[first], m.pair_b[first]
+        self.length = np.bincount(inv, weights=m.pair_length)
+        self.pclass = m.pair_class[first]
+        self.rho = m.pair_rho[first]
+        self.frame = self._frames(m.pair_axis[first])
+        self.k_trans, self.k_rot = crease.line_stiffness(self.sheet, self.rho)
+        self._build_map()
+
+    def _frames(self, axis: np.ndarray) -> np.ndarray:
+        m = self.mesh
+        centre = np.zeros((int(max(m.node_face.max(), m.tri_face.max())) + 1, 3))
+        np.add.at(centre, m.node_face, m.xyz)
+        centre /= np.maximum(np.bincount(m.node_face, minlength=len(centre)), 1)[:, None]
+
+        def into(nodes):
+            d = centre[m.node_face[nodes]] - m.xyz[nodes]
+            d -= np.einsum("pi,pi->p", d, axis)[:, None] * axis
+            return d / np.linalg.norm(d, axis=1, keepdims=True)
+
+        p = m.xyz[m.tri]
+        tri_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        face_n = np.zeros_like(centre)
+        np.add.at(face_n, m.tri_face, tri_n)
+        face_n /= np.linalg.norm(face_n, axis=1, keepdims=True).clip(1e-300)
+        return crease.crease_frames(axis, into(self.pa), into(self.pb), face_n[m.node_face[self.pa]])
+
+    # -- kinematic map -------------------------------------------------------
+    def _build_map(self) -> None:
+        m, rig = self.mesh, self.rig
+        n = m.n_nodes
+        bottom = m.ring(0)
+        top = m.ring(2 * m.spec.n_layers)
+        fixed = np.zeros((n, 6), dtype=bool)
+        fixed[bottom, :3] = True
+        on_plate = np.zeros((n, 6), dtype=bool)
+        on_plate[top, :3] = True
+        if rig.ends == "clamped":
+            fixed[bottom, 3:] = True
+            on_plate[top, 3:] = True
+        free = ~(fixed | on_plate)
+        col = np.full((n, 6), -1)
+        col[free] = np.arange(int(free.sum()))
+        n_free = int(free.sum())
+        self.delta_col = n_free
+        self.psi_col = n_free + 1 if rig.twist == "free" else -1
+        self.n_red = n_free + (2 if rig.twist == "free" else 1)
+        rows = [np.flatnonzero(free.ravel())]
+        cols = [col[free]]
+        vals = [np.ones(n_free)]
+        rows.append(6 * top + 2); cols.append(np.full(len(top), self.delta_col)); vals.append(np.ones(len(top)))
+        if self.psi_col >= 0:
+            x, y = m.xyz[top, 0], m.xyz[top, 1]
+            rows += [6 * top, 6 * top + 1]; cols += [np.full(len(top), self.psi_col)] * 2; vals += [-y, x]
+            if rig.ends == "clamped":
+                rows.append(6 * top + 5); cols.append(np.full(len(top), self.psi_col)); vals.append(np.ones(len(top)))
+        r, c, v = (np.concatenate(z) for z in (rows, cols, vals))
+        self.T = sp.csr_matrix((v, (r, c)), shape=(6 * n, self.n_red))
+
+    def crease_blocks(self) -> tuple[np.ndarray, np.ndarray]:
+        """(P, 12, 12) spring matrices of the crease pairs and their (P, 12) DOFs."""
+        F = self.frame
+        kt = np.einsum("pji,pj,pjk->pik", F, self.k_trans * self.length[:, None], F)
+        kr = np.einsum("pji,pj,pjk->pik", F, self.k_rot * self.length[:, None], F)
+        K6 = np.zeros((len(F), 6, 6))
+        K6[:, :3, :3] = kt
+        K6[:, 3:, 3:] = kr
+        blocks = np.concatenate([np.concatenate([K6, -K6], 2), np.concatenate([-K6, K6], 2)], 1)
+        dofs = np.concatenate([6 * self.pa[:, None] + np.arange(6), 6 * self.pb[:, None] + np.arange(6)], 1)
+        return blocks, dofs
+
+    # -- matrices --------------------------------------------------------------
+    @cached_property
+    def element_data(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Frames (E,3,3) and local membrane/bending matrices (E,9,9) of every triangle."""
+        m, s = self.mesh, self.sheet
+        R, xy, area = el.frames(m.xyz[m.tri])
+        ne = len(area)
+        Km, Kb = el.local_stiffness(xy, area, np.full(ne, s.E_MPa), np.full(ne, s.nu), np.full(ne, s.thickness))
+        return R, Km, Kb
+
+    def full_stiffness(self) -> sp.csr_matrix:
+        """(6N, 6N) stiffness of the elements and the end-point crease springs (N/mm, N mm/rad)."""
+        m = self.mesh
+        R, Km, Kb = self.element_data
+        Ke = el.to_global(el.expand(Km, Kb), R)
+        dofs = (6 * m.tri[:, :, None] + np.arange(6)[None, None, :]).reshape(len(m.tri), 18)
+        r = np.repeat(dofs, 18, axis=1).ravel()
+        c = np.tile(dofs, (1, 18)).ravel()
+        K = sp.coo_matrix((Ke.ravel(), (r, c)), shape=(6 * m.n_nodes,) * 2)
+        blocks, sd = self.crease_blocks()
+        Ks = sp.coo_matrix((blocks.ravel(), (np.repeat(sd, 12, 1).ravel(), np.tile(sd, (1, 12)).ravel())),
+                           shape=K.shape)
+        return (K + Ks).tocsr()
+
+    def reduced_stiffness(self) -> sp.csr_matrix:
+        return (self.T.T @ self.full_stiffness() @ self.T).tocsr()
+
+    # -- energies --------------------------------------------------------------
+    def energy_split(self, u_red: np.ndarray) -> dict[str, float]:
+        """Strain energy (N mm) by mechanism: membrane (stretching), bending, creases; and by ply kind."""
+        m = self.mesh
+        R, Km, Kb = self.element_data
+        u = (self.T @ u_red).reshape(-1, 6)
+        ue = u[m.tri]                                               # (E, 3, 6)
+        ul = np.concatenate([np.einsum("eij,enj->eni", R, ue[:, :, :3]),
+                             np.einsum("eij,enj->eni", R, ue[:, :, 3:])], axis=2).reshape(len(m.tri), 18)
+        um, ub = ul[:, el.MEMBRANE_DOFS], ul[:, el.BENDING_DOFS]
+        em = 0.5 * np.einsum("ei,eij,ej->e", um, Km, um)
+        eb = 0.5 * np.einsum("ei,eij,ej->e", ub, Kb, ub)
+        blocks, sd = self.crease_blocks()
+        us = u.ravel()[sd]
+        ec = 0.5 * np.einsum("pi,pij,pj->p", us, blocks, us)
+        out = {"stretching": float(em.sum()), "bending": float(eb.sum()), "creases": float(ec.sum())}
+        from .mesh import KINDS
+        for i, kind in enumerate(KINDS):
+            sel = m.tri_kind == i
+            out[f"{kind}_stretching"] = float(em[sel].sum())
+            out[f"{kind}_bending"] = float(eb[sel].sum())
+        from ...pattern.layout import CLASSES
+        for ci in np.unique(self.pclass):
+            out[f"crease_{CLASSES[ci]}"] = float(ec[self.pclass == ci].sum())
+        return out

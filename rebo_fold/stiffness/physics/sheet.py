@@ -1,0 +1,187 @@
+"""A sheet is a value: elastic constants, thickness, crease model and areal mass.
+
+Interface units: ``E_MPa`` (N/mm^2), ``thickness`` mm, ``crease_width`` mm,
+``density`` kg/m^3.  The crease model is the finite-width compliant crease of
+Zhu & Filipov (2019): a crease of width ``w_c`` bends like a strip of the sheet,
+so its rotational stiffness per unit length is ``k = crease_factor * D / w_c``
+with the plate modulus ``D = E t^3 / (12 (1 - nu^2))``.  ``crease_factor`` < 1
+models a scored or worked crease that is softer than the virgin sheet.
+
+Presets (moduli and their sources in docs/physics.md):
+
+* ``synthetic-paper-8mil`` -- the paper's 8 mil (0.2 mm) polyester-coated
+  synthetic paper; E and the crease constants are the least-squares fit of
+  ``calibration_v1.json`` to the paper's law (the datasheet range is
+  2-5 GPa, so E is stated as calibrated, not measured);
+* ``pet-film`` -- biaxially oriented PET (Mylar-type), 0.25 mm;
+* ``card-300gsm`` -- 300 g/m^2 folding boxboard, 0.40 mm, machine-direction
+  modulus (paperboard is orthotropic: a single E is a simplification);
+* ``polyimide-film`` -- Kapton HN-type polyimide, 0.125 mm.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+from ...errors import SpecError
+
+# Bounds outside which a value is a typo or not a thin elastic sheet.
+BOUNDS = {
+    "E_MPa": (1.0, 500_000.0),            # soft elastomer film .. steel foil
+    "nu": (0.0, 0.499),
+    "thickness": (0.005, 5.0),
+    "crease_width": (0.001, 20.0),
+    "crease_factor": (1e-4, 100.0),
+    "density": (1.0, 25_000.0),
+}
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.4g}"
+
+
+@dataclass(frozen=True)
+class Sheet:
+    """An isotropic, linear-elastic thin sheet and its crease model (see module doc)."""
+
+    E_MPa: float
+    nu: float
+    thickness: float
+    crease_width: float
+    crease_factor: float = 1.0
+    density: float = 1000.0
+    name: str = "user sheet"
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        for key, (lo, hi) in BOUNDS.items():
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise SpecError(f"sheet.{key}", f"must be a finite number, got {value!r}",
+                                f"{key} = {_fmt(min(max(1.0, lo), hi))}")
+            if not lo <= value <= hi:
+                raise SpecError(f"sheet.{key}", f"= {_fmt(value)} is outside [{_fmt(lo)}, {_fmt(hi)}] "
+                                "for a thin elastic sheet", f"{key} = {_fmt(min(max(value, lo), hi))}")
+            object.__setattr__(self, key, float(value))
+        if self.crease_width < self.thickness / 10:
+            raise SpecError("sheet.crease_width", f"= {_fmt(self.crease_width)} mm is below a tenth of the "
+                            f"thickness {_fmt(self.thickness)} mm: no sheet folds that tightly",
+                            f"crease_width >= {_fmt(self.thickness / 10)}")
+
+    # -- derived ------------------------------------------------------------
+    @property
+    def plate_modulus(self) -> float:
+        """D = E t^3 / (12 (1 - nu^2)) in N mm."""
+        return self.E_MPa * self.thickness ** 3 / (12.0 * (1.0 - self.nu ** 2))
+
+    @property
+    def crease_stiffness(self) -> float:
+        """Rotational stiffness of a crease per unit length, N mm / rad / mm."""
+        return self.crease_factor * self.plate_modulus / self.crease_width
+
+    @property
+    def areal_mass(self) -> float:
+        """g/m^2."""
+        return self.density * self.thickness
+
+    def replace(self, **changes: Any) -> "Sheet":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        d["plate_modulus_N_mm"] = self.plate_modulus
+        d["crease_stiffness_N_mm_per_rad_per_mm"] = self.crease_stiffness
+        d["areal_mass_g_per_m2"] = self.areal_mass
+        return d
+
+    def key(self) -> tuple:
+        """What the mechanics depends on (name and source do not change K)."""
+        return (self.E_MPa, self.nu, self.thickness, self.crease_width, self.crease_factor)
+
+    @classmethod
+    def from_mapping(cls, data: Mapping[str, Any], name: str = "user sheet") -> "Sheet":
+        fields = {f.name for f in dataclasses.fields(cls)}
+        aliases = {"E": "E_MPa", "E_GPa": None, "t": "thickness", "poisson": "nu", "w_c": "crease_width",
+                   "grammage_gsm": None}
+        clean: dict[str, Any] = {"name": name}
+        for key, value in data.items():
+            if key == "E_GPa":
+                clean["E_MPa"] = float(value) * 1000.0
+                continue
+            if key == "grammage_gsm":
+                continue       # derived below from density if both are given
+            target = aliases.get(key, key)
+            if target not in fields:
+                raise SpecError(f"sheet.{key}", "unknown sheet key", "one of " + ", ".join(sorted(fields)))
+            clean[target] = value
+        if "grammage_gsm" in data and "density" not in data and "thickness" in clean:
+            clean["density"] = float(data["grammage_gsm"]) / float(clean["thickness"])
+        missing = [k for k in ("E_MPa", "nu", "thickness", "crease_width") if k not in clean]
+        if missing:
+            raise SpecError(f"sheet.{missing[0]}", "is required", f"{missing[0]} = ...")
+        return cls(**clean)
+
+
+def _calibrated_paper_sheet() -> Sheet:
+    from .calibration import load_fit
+
+    return load_fit().sheet
+
+
+# Datasheet/handbook values; see docs/physics.md for sources and uncertainty.
+_FIXED = {
+    "pet-film": Sheet(E_MPa=4500.0, nu=0.38, thickness=0.25, crease_width=0.5, crease_factor=1.0, density=1390.0,
+                      name="pet-film", source="biaxially oriented PET film, tensile modulus 4-5 GPa (datasheets)"),
+    "card-300gsm": Sheet(E_MPa=5000.0, nu=0.3, thickness=0.40, crease_width=0.8, crease_factor=1.0, density=750.0,
+                         name="card-300gsm", source="folding boxboard, MD modulus 4-7 GPa (paper handbooks)"),
+    "polyimide-film": Sheet(E_MPa=2500.0, nu=0.34, thickness=0.125, crease_width=0.25, crease_factor=1.0,
+                            density=1420.0, name="polyimide-film",
+                            source="Kapton HN-type polyimide, tensile modulus 2.5 GPa at 23 C (datasheet)"),
+}
+PRESETS = ("synthetic-paper-8mil", *_FIXED)
+DEFAULT_SHEET = "synthetic-paper-8mil"
+
+
+def sheet_preset(name: str) -> Sheet:
+    if name == "synthetic-paper-8mil":
+        return _calibrated_paper_sheet()
+    if name not in _FIXED:
+        raise SpecError("sheet", f"= {name!r} is not a preset sheet", "one of " + ", ".join(PRESETS))
+    return _FIXED[name]
+
+
+def load_sheet(path: str | Path) -> Sheet:
+    """A sheet from a TOML file: ``E_MPa`` (or ``E_GPa``), ``nu``, ``thickness``, ``crease_width``,
+    optional ``crease_factor``, ``density`` (kg/m^3) or ``grammage_gsm``, ``name``."""
+    import tomllib
+
+    path = Path(path)
+    if not path.is_file():
+        raise SpecError("--sheet", f"file {path} not found", "a preset name or a .toml file")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError("--sheet", f"{path} is not valid TOML ({exc})") from None
+    data = dict(data.get("sheet", data))
+    name = str(data.pop("name", path.stem))
+    source = data.pop("source", str(path))
+    sheet = Sheet.from_mapping(data, name=name)
+    return sheet.replace(source=str(source))
+
+
+def resolve_sheet(sheet: "Sheet | str | Path | None") -> Sheet:
+    """A Sheet from a Sheet, a preset name, a TOML path or None (the default preset)."""
+    if sheet is None:
+        return sheet_preset(DEFAULT_SHEET)
+    if isinstance(sheet, Sheet):
+        return sheet
+    text = str(sheet)
+    if text in PRESETS:
+        return sheet_preset(text)
+    if text.endswith(".toml") or Path(text).is_file():
+        return load_sheet(text)
+    raise SpecError("sheet", f"= {text!r} is neither a preset nor a TOML file", "one of " + ", ".join(PRESETS))
