@@ -210,7 +210,12 @@ def _angle(x: float) -> float:
 def design(target_N_per_m: float, *, model: StiffnessModel = PAPER_LAW, limits: DesignLimits = DesignLimits(),
            tolerance: float = TOLERANCE, grid_step: float = GRID_STEP, top: int = 8,
            fit_allowance: float = FIT_ALLOWANCE) -> DesignResult:
-    """Rank the single and double designs that reach ``target_N_per_m`` (see module doc)."""
+    """Rank the single and double designs that reach ``target_N_per_m`` (see module doc).
+
+    A model with its own design space (the physics model) designs itself: see
+    ``stiffness.physics.designer`` (sides, size, layer height, cone angle and sheet)."""
+    if hasattr(model, "design_for"):
+        return model.design_for(target_N_per_m, limits=limits, tolerance=tolerance, top=top)
     target = _check_inputs(target_N_per_m, tolerance, grid_step, top, limits, model)
     tmpl = _template(model, limits)
     lo_dom, hi_dom = model.domain.beta_range

@@ -32,9 +32,10 @@ size law cannot be read from the data -- only small departures are flagged.
 The tuck is allowed down to 0 because the juggler's inner layer (b = 0) plus
 its outer layer (b = 5) are predicted at 1036.6 N/m against 1035 measured.
 
-A physics model (bar-and-hinge) or any other model plugs in by providing
-``name``, ``domain``, ``stiffness(params)`` (vectorised) -- see
-``StiffnessModel``.
+A physics model (``stiffness.physics.PhysicsModel``, a refined shell) or any
+other model plugs in by providing ``name``, ``domain``, ``stiffness(params)``
+(vectorised) -- see ``StiffnessModel``; an optional ``notes(spec)`` adds lines
+(discretisation, rig) to the ``Prediction``.
 """
 
 from __future__ import annotations
@@ -244,13 +245,16 @@ def predict(design: Any, model: StiffnessModel = PAPER_LAW) -> Prediction:
     from .combine import parallel
 
     parts = design.parts() if isinstance(design, DoubleSpec) else {"single": design}
-    values, flags = [], []
+    values, flags, extra = [], [], []
     for name, spec in parts.items():
         k, f = predict_single(spec, model)
         values.append((name, k))
         prefix = f"{name}: " if len(parts) > 1 else ""
         flags.extend(prefix + x for x in f)
+        if hasattr(model, "notes"):          # e.g. the physics model's discretisation and rig
+            extra.extend(prefix + x for x in model.notes(spec))
     notes = ("concentric layers act as parallel springs: stiffness adds",) if len(parts) > 1 else ()
+    notes += tuple(extra)
     beta_max = max(s.cone_angle for s in parts.values())
     return Prediction(stiffness=parallel(*(k for _, k in values)), model=model.name, flags=tuple(flags),
                       layers=tuple(values), buckling_margin=BUCKLING_WARN_DEG - beta_max, notes=notes)

@@ -11,7 +11,14 @@ bisector.  About the arc's elastic centre those modes decouple (Castigliano):
     bisector:   k_b = D_c / I_b,                     I_b = r^3 (a - sin a cos a),   a = rho / 2
     along e:    k_e = G t / w      (in-plane shear of the strip)
     fold:       r_e = D_c / w
-    normal rotations: r_n = G t w  (in-plane shear again: the strip keeps the faces' edges parallel)
+    normal rotations: r_n = 2 (1 - nu) D_c / w   (the strip twisting)
+
+The shared crease line already keeps the faces' edges together through the
+translations; the normal-rotation springs only say that the strip also resists
+its edges tilting apart by twisting, as soft as the fold itself.  (A stiff value
+there would act on the shell elements' drilling rotations, which different
+elements define differently: OpenSees' ASDShellT3 and ShellDKGT then disagree
+by 50 %; with the twisting value they agree within a few percent.)
 
 A flat strip (rho -> 0) gives k_b = 12 D_c / w^3 (a clamped-clamped beam) and
 k_c = E t / w (stretching); a 180-degree fin fold is a half circle that opens
@@ -51,7 +58,8 @@ def line_stiffness(sheet: Sheet, rho: np.ndarray) -> tuple[np.ndarray, np.ndarra
     k_b = Dc / i_b
     k_e = np.full_like(k_c, G * t / w)
     trans = np.stack([k_e, k_c, k_b], axis=1)
-    rot = np.stack([np.full_like(k_c, Dc / w), np.full_like(k_c, G * t * w), np.full_like(k_c, G * t * w)], axis=1)
+    twist = 2.0 * (1.0 - nu) * Dc / w
+    rot = np.stack([np.full_like(k_c, Dc / w), np.full_like(k_c, twist), np.full_like(k_c, twist)], axis=1)
     return trans, rot
 
 

@@ -1,8 +1,10 @@
 """Refine the folded rest state into a conforming shell mesh with creases.
 
 Every pattern face (panel, fin ply, glue tab) of ``fold3d`` becomes a structured
-grid of flat triangles: ``level`` element rows per half-layer slant edge and,
-per slot column, as many columns as keep the elements about square.  Panel 0 is
+grid of flat triangles: ``level`` element rows per half-layer slant edge of a
+45-degree layer (proportionally more on the longer slant edges of flatter
+layers, so a level is one element size, h = l1 / rows) and, per slot column,
+as many columns as keep the elements about square.  Panel 0 is
 split along the glue tab's free edge so that the tab's grid coincides node for
 node with the part of panel 0 it is glued under; the tab's elements then share
 panel 0's nodes (the seam: two plies moving together).
@@ -42,6 +44,7 @@ class ShellMesh:
 
     spec: ReboSpec
     level: int
+    row_height: float            # element size along the slant edge (mm): the h of the convergence study
     xyz: np.ndarray              # (N, 3) node positions at rest
     tri: np.ndarray              # (T, 3) node ids, counter-clockwise seen from the printed side
     tri_face: np.ndarray         # (T,) pattern face of each triangle
@@ -77,7 +80,7 @@ class ShellMesh:
         return np.flatnonzero(np.abs(self.node_row - row) < 1e-9)
 
     def describe(self) -> dict:
-        return {"level": self.level, "elements_per_slant_edge": self.level, "elements": self.n_elements,
+        return {"level": self.level, "element_size_mm": round(self.row_height, 4), "elements": self.n_elements,
                 "nodes": self.n_nodes, "crease_pairs": int(len(self.pair_a)),
                 "mean_element_size_mm": round(self.element_size, 4), "seam": self.seam}
 
@@ -108,7 +111,10 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
     rows_g, slots_g = np.meshgrid(np.arange(n_rows), np.arange(2 * n + 2), indexing="ij")
     P = rest_state(spec, rows_g.ravel(), slots_g.ravel()).reshape(n_rows, 2 * n + 2, 3)
 
-    h = geo.l1 / level
+    # rows per slant edge: `level` for a 45-degree layer, proportionally more for flatter (longer) ones,
+    # so that one level means about one element size whatever the cone angle
+    rows = max(level, math.ceil(level * geo.l1 / (spec.layer_height / math.sqrt(2.0)) - 1e-9))
+    h = geo.l1 / rows
     n_cols = 2 * n + 1 if seam else 2 * n
     # column breakpoints (fractions along the bottom and top edges) per slot column
     fractions: list[tuple[np.ndarray, np.ndarray]] = []
@@ -139,7 +145,7 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
     grids: dict[tuple[int, int], np.ndarray] = {}      # (band, slot) -> (q+1, p+1) node ids
     count = 0
     per_band = 2 * n + 1
-    t = np.linspace(0.0, 1.0, level + 1)
+    t = np.linspace(0.0, 1.0, rows + 1)
     for b in range(2 * nl):
         for s in range(n_cols):
             f0, f1 = fractions[s]
@@ -161,7 +167,7 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
                 flat = pts.reshape(-1, 3)
                 same = np.zeros(len(flat), dtype=bool)
                 ids_flat = ids.ravel().copy()
-                for j in (0, level):
+                for j in (0, rows):
                     row = pts[j]
                     if np.linalg.norm(row[-1] - row[0]) < 1e-9:
                         ids[j, 1:] = ids[j, 0]
@@ -200,8 +206,8 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
     np.maximum.at(rho_by_class, pat.edges_class, np.radians(np.abs(pat.edges_foldAngle)))
     rho_by_class[CLASSES.index("fin_fold")] = math.pi          # also the seamless model's last fin
     pairs["pair_rho"] = rho_by_class[pairs["pair_class"]]
-    vertex_node = _vertex_nodes(folded, grids, n_cols, seam)
-    return ShellMesh(spec=spec, level=level, xyz=xyz, tri=tri, tri_face=np.concatenate(tri_face),
+    vertex_node = _vertex_nodes(folded, grids, xyz)
+    return ShellMesh(spec=spec, level=level, row_height=h, xyz=xyz, tri=tri, tri_face=np.concatenate(tri_face),
                      tri_kind=np.concatenate(tri_kind), node_face=node_face, node_row=node_row,
                      vertex_node=vertex_node, folded=folded, seam=seam, **pairs)
 
@@ -266,7 +272,7 @@ def _crease_pairs(spec: ReboSpec, grids, xyz, n_cols: int, seam: bool) -> dict:
             "pair_class": np.concatenate(out["cls"])}
 
 
-def _vertex_nodes(folded: FoldedRebo, grids, n_cols: int, seam: bool) -> np.ndarray:
+def _vertex_nodes(folded: FoldedRebo, grids, xyz: np.ndarray) -> np.ndarray:
     """A node at each crease-pattern vertex (the corner of a face grid at its (row, slot))."""
     spec = folded.spec
     n = spec.n_sides
@@ -279,8 +285,10 @@ def _vertex_nodes(folded: FoldedRebo, grids, n_cols: int, seam: bool) -> np.ndar
             v = table.get((r, sl), -1)
             if v >= 0 and out[v] < 0:
                 out[v] = node
-    if not seam:
-        # without the tab, its free-edge vertices sit at panel 0's split point: nearest node
-        missing = np.flatnonzero(out < 0)
-        out[missing] = -1
+    missing = np.flatnonzero(out < 0)
+    if len(missing):
+        # without the tab its vertices have no face of their own: they lie on panel 0, take the nearest node
+        from scipy.spatial import cKDTree
+
+        out[missing] = cKDTree(xyz).query(folded.coords3d[missing])[1]
     return out

@@ -11,12 +11,15 @@ Presets (moduli and their sources in docs/physics.md):
 
 * ``synthetic-paper-8mil`` -- the paper's 8 mil (0.2 mm) polyester-coated
   synthetic paper; E and the crease constants are the least-squares fit of
-  ``calibration_v1.json`` to the paper's law (the datasheet range is
-  2-5 GPa, so E is stated as calibrated, not measured);
+  ``calibration_v1.json`` to the paper's law at the nominal E = 3 GPa
+  (datasheets of polyester-based synthetic papers: 2-5 GPa);
 * ``pet-film`` -- biaxially oriented PET (Mylar-type), 0.25 mm;
 * ``card-300gsm`` -- 300 g/m^2 folding boxboard, 0.40 mm, machine-direction
   modulus (paperboard is orthotropic: a single E is a simplification);
 * ``polyimide-film`` -- Kapton HN-type polyimide, 0.125 mm.
+
+The three lab sheets take their crease constants from the paper's calibration
+(crease width in thicknesses, crease factor): creases folded the same way.
 """
 
 from __future__ import annotations
@@ -132,26 +135,29 @@ def _calibrated_paper_sheet() -> Sheet:
     return load_fit().sheet
 
 
-# Datasheet/handbook values; see docs/physics.md for sources and uncertainty.
-_FIXED = {
-    "pet-film": Sheet(E_MPa=4500.0, nu=0.38, thickness=0.25, crease_width=0.5, crease_factor=1.0, density=1390.0,
-                      name="pet-film", source="biaxially oriented PET film, tensile modulus 4-5 GPa (datasheets)"),
-    "card-300gsm": Sheet(E_MPa=5000.0, nu=0.3, thickness=0.40, crease_width=0.8, crease_factor=1.0, density=750.0,
-                         name="card-300gsm", source="folding boxboard, MD modulus 4-7 GPa (paper handbooks)"),
-    "polyimide-film": Sheet(E_MPa=2500.0, nu=0.34, thickness=0.125, crease_width=0.25, crease_factor=1.0,
-                            density=1420.0, name="polyimide-film",
-                            source="Kapton HN-type polyimide, tensile modulus 2.5 GPa at 23 C (datasheet)"),
+# Datasheet/handbook values (E MPa, nu, t mm, kg/m^3); see docs/physics.md for sources and uncertainty.
+_MATERIALS = {
+    "pet-film": (4500.0, 0.38, 0.25, 1390.0, "biaxially oriented PET film, tensile modulus 4-5 GPa (datasheets)"),
+    "card-300gsm": (5000.0, 0.30, 0.40, 750.0, "folding boxboard, MD modulus 4-7 GPa (paper-physics handbooks)"),
+    "polyimide-film": (2500.0, 0.34, 0.125, 1420.0, "Kapton HN-type polyimide, 2.5 GPa at 23 C (datasheet)"),
 }
-PRESETS = ("synthetic-paper-8mil", *_FIXED)
+PRESETS = ("synthetic-paper-8mil", *_MATERIALS)
 DEFAULT_SHEET = "synthetic-paper-8mil"
 
 
 def sheet_preset(name: str) -> Sheet:
+    """A preset sheet.  The paper's sheet carries the fitted crease constants; the others carry the
+    same crease *description* -- crease width in sheet thicknesses and crease factor -- i.e. creases
+    folded the same way, an assumption until that sheet is calibrated."""
     if name == "synthetic-paper-8mil":
         return _calibrated_paper_sheet()
-    if name not in _FIXED:
+    if name not in _MATERIALS:
         raise SpecError("sheet", f"= {name!r} is not a preset sheet", "one of " + ", ".join(PRESETS))
-    return _FIXED[name]
+    E, nu, t, rho, source = _MATERIALS[name]
+    paper = _calibrated_paper_sheet()
+    return Sheet(E_MPa=E, nu=nu, thickness=t, crease_width=paper.crease_width / paper.thickness * t,
+                 crease_factor=paper.crease_factor, density=rho, name=name,
+                 source=source + "; crease constants transferred from the paper's calibration")
 
 
 def load_sheet(path: str | Path) -> Sheet:

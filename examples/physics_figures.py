@@ -1,0 +1,166 @@
+"""Numbers and pictures of docs/physics.md, all computed by the toolkit.
+
+    python examples/physics_figures.py [--out docs/img] [--quick]
+
+Prints the convergence study, the calibration residuals, the OpenSees agreement,
+the scaling exponents and the energy split as markdown tables, and draws
+physics-convergence.png, physics-calibration.png, physics-scaling.png and
+physics-energy.png.  About five minutes on two cores (``--quick``: fewer levels).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from rebo_fold.pattern.spec import ReboSpec
+from rebo_fold.stiffness.physics import calibration, scaling
+from rebo_fold.stiffness.physics.assemble import System
+from rebo_fold.stiffness.physics.mesh import build_mesh
+from rebo_fold.stiffness.physics.model import energy_fractions, layer_stiffness
+from rebo_fold.stiffness.physics.solve import linear_stiffness
+
+SPECS = {f"specimen {b:g} deg": calibration.specimen(b) for b in calibration.BETAS}
+SPECS["juggler outer (45, a20 b5)"] = calibration.specimen(45.0, base_side=20.0, tuck=5.0)
+SPECS["juggler inner (25, a19 b0)"] = calibration.specimen(25.0, base_side=19.0, tuck=0.0)
+
+
+def convergence(levels):
+    rows = {}
+    for name, spec in SPECS.items():
+        ks = {lv: layer_stiffness(spec, level=lv) for lv in levels}
+        rows[name] = (ks, layer_stiffness(spec))
+        print(f"  {name}: " + ", ".join(f"L{lv} {r.stiffness:.1f}" for lv, r in ks.items()), flush=True)
+    return rows
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default="docs/img")
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t0 = time.perf_counter()
+    levels = (2, 3, 4, 6) if args.quick else (2, 3, 4, 6, 8)
+    conv = convergence(levels)
+    fine, prev = levels[-1], levels[-2]
+    print("\n| spring | " + " | ".join(f"level {lv}" for lv in levels) + f" | change {prev}->{fine} | fast | fast vs {fine} | elements/DOFs at {fine} |")
+    print("|" + "---|" * (len(levels) + 5))
+    for name, (ks, fast) in conv.items():
+        kf, kp = ks[fine].stiffness, ks[prev].stiffness
+        lv = ks[fine].finest
+        print(f"| {name} | " + " | ".join(f"{ks[l].stiffness:.1f}" for l in levels)
+              + f" | {100 * (kp / kf - 1):+.2f} % | {fast.stiffness:.1f} | {100 * (fast.stiffness / kf - 1):+.2f} % "
+              f"| {lv.elements} / {lv.dofs} |")
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
+    for name, (ks, fast) in conv.items():
+        h = [1 / lv for lv in levels]
+        ax.plot(h, [ks[lv].stiffness / ks[fine].stiffness for lv in levels], "o-", ms=3, label=name)
+    ax.set_xlabel("element size / slant edge (1 / level)")
+    ax.set_ylabel(f"K / K(level {fine})")
+    ax.axhspan(0.97, 1.03, color="0.9")
+    ax.legend(fontsize=6)
+    ax.grid(alpha=0.3)
+    ax.set_title("Convergence of K (8 layers)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out / "physics-convergence.png")
+    plt.close(fig)
+
+    # calibration
+    fit = calibration.load_fit()
+    d = fit.to_dict()
+    print("\n| beta | law N/m | model N/m | residual |\n|---|---|---|---|")
+    for p in d["law_points"]:
+        print(f"| {p['beta_deg']:g} | {p['law_N_per_m']:.1f} | {p['model_N_per_m']:.1f} | {100 * p['residual']:+.1f} % |")
+    for p in d["predictions"]["singles"]:
+        print(f"| single {p['beta_deg']:g} (reported) | {p['reported_N_per_m']:.0f} | {p['model_N_per_m']:.1f} | "
+              f"{100 * p['residual']:+.1f} % |")
+    jp = d["predictions"]["juggler_pair"]
+    print(f"| juggler pair (reported) | {jp['reported_N_per_m']:.0f} | {jp['model_N_per_m']:.1f} | {100 * jp['residual']:+.1f} % |")
+    betas = np.arange(20, 61, 5.0)
+    kb = [layer_stiffness(calibration.specimen(b)) for b in betas]
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
+    ax.plot(betas, calibration.law(betas), "k--", label="paper law (20-45 deg)")
+    ax.plot(betas, [r.stiffness for r in kb], "o-", label=f"shell model, calibration v{fit.version}")
+    ax.plot([b for b, _ in calibration.SINGLES], [k for _, k in calibration.SINGLES], "s", label="reported singles")
+    ax.set_xlabel("cone angle (deg)")
+    ax.set_ylabel("K (N/m), 8 layers")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "physics-calibration.png")
+    plt.close(fig)
+
+    # energy split along beta
+    print("\n| beta | stretching | panel/fin bending | creases |\n|---|---|---|---|")
+    fr = [energy_fractions(r.finest.energy) for r in kb]
+    for b, f in zip(betas, fr):
+        print(f"| {b:g} | {100 * f['stretching']:.0f} % | {100 * f['bending']:.0f} % | {100 * f['creases']:.0f} % |")
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=120)
+    bottom = np.zeros(len(betas))
+    for key in ("stretching", "bending", "creases"):
+        v = np.array([f[key] for f in fr])
+        ax.bar(betas, v, 3.5, bottom=bottom, label=key)
+        bottom += v
+    ax.set_xlabel("cone angle (deg)")
+    ax.set_ylabel("share of strain energy")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "physics-energy.png")
+    plt.close(fig)
+
+    # scaling laws
+    sheet = fit.sheet
+    base = scaling.reference_spec(sheet)
+    sweeps = {
+        "thickness": ((0.1, 0.15, 0.2, 0.3, 0.4), "sheet thickness t (mm)"),
+        "base_side": ((15.0, 20.0, 25.0, 30.0, 40.0), "side length a (mm), tuck 0.3 a"),
+        "layer_height": ((6.0, 8.0, 10.0, 12.0, 15.0), "layer height dz (mm)"),
+        "n_sides": ((4, 5, 6, 8, 10, 12), "sides n"),
+        "n_layers": ((2, 4, 8, 16), "layers"),
+        "tuck": ((0.5, 2.0, 4.0, 6.0, 8.0), "tuck b (mm)"),
+        "cone_angle": ((20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0), "cone angle (deg)"),
+    }
+    fig, axes = plt.subplots(2, 4, figsize=(11, 5.2), dpi=110)
+    print("\n| parameter | range | exponent p (K ~ x^p) | R^2 |\n|---|---|---|---|")
+    for ax, (param, (values, label)) in zip(axes.ravel(), sweeps.items()):
+        k = scaling.sweep(param, values, sheet, base=base)
+        law = scaling.power_law(values, k)
+        print(f"| {param} | {law.range[0]:g}-{law.range[1]:g} | {law.exponent:.2f} | {law.r_squared:.3f} |", flush=True)
+        ax.loglog(values, k, "o-")
+        ax.loglog(values, law(values), "k:", lw=0.8)
+        ax.set_title(f"{label}: p = {law.exponent:.2f}", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3, which="both")
+    axes.ravel()[-1].axis("off")
+    fig.suptitle(f"Scaling of K (N/m) around the reference spring ({sheet.name})", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out / "physics-scaling.png")
+    plt.close(fig)
+
+    # OpenSees agreement (2 layers)
+    from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
+
+    print("\n| beta | a mm | t mm | fast model N/m | ShellDKGT same mesh | ASDShellT3 | level |\n|---|---|---|---|---|---|---|")
+    for b in (20.0, 45.0):
+        for a in (20.0, 30.0):
+            for t in (0.2, 0.3):
+                spec = ReboSpec(cone_angle=b, base_side=a, tuck=0.3 * a, thickness=t, n_layers=2)
+                s = System(build_mesh(spec, 6), sheet.replace(thickness=t, crease_width=sheet.crease_width * t / 0.2))
+                k = linear_stiffness(s).stiffness
+                r1, r2 = reference_stiffness(s, "ShellDKGT"), reference_stiffness(s, "ASDShellT3")
+                print(f"| {b:g} | {a:g} | {t:g} | {k:.2f} | {100 * (r1.stiffness / k - 1):+.1e} % | "
+                      f"{100 * (r2.stiffness / k - 1):+.2f} % | 6 |", flush=True)
+    print(f"\n(done in {time.perf_counter() - t0:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()

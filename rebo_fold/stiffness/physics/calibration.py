@@ -1,0 +1,163 @@
+"""Calibration of the crease model against the paper's law, stored as a versioned file.
+
+Data: the paper's fitted law K = 16.0571 beta - 43.7143 N/m at the specimens it
+was fitted on (beta 20..45 deg in 5 deg steps: a = 20, b = 6, dz = 10, n = 6,
+8 layers, 0.2 mm; the 15 deg specimen has no exact frustum).  Fitted: two crease
+constants, the crease width ``w_c`` and the crease factor ``f`` (k = f D / w_c),
+by least squares on log(w_c), log(f); the sheet's modulus stays at the
+datasheet-nominal value (``E_NOMINAL_MPA``), so every constant keeps a physical
+meaning.  Nothing else is fitted: the shape of K(beta), the reported singles,
+the juggler pair and every other geometry are predictions, and their residuals
+are stored with the fit.
+
+``calibration_v1.json`` is written by ``examples/fit_physics_calibration.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from ...pattern.spec import ReboSpec
+from .sheet import Sheet
+
+VERSION = 1
+FILE = f"calibration_v{VERSION}.json"
+LAW = (16.0571, -43.7143)
+BETAS = (20.0, 25.0, 30.0, 35.0, 40.0, 45.0)
+SPECIMEN = dict(n_sides=6, n_layers=8, layer_height=10.0, base_side=20.0, tuck=6.0, thickness=0.2)
+SINGLES = ((25.0, 320.0), (35.0, 540.0), (45.0, 725.0))     # the paper's reported single layers (N/m)
+PAIR = (dict(cone_angle=45.0, base_side=20.0, tuck=5.0), dict(cone_angle=25.0, base_side=19.0, tuck=0.0), 1035.0)
+E_NOMINAL_MPA = 3000.0        # polyester-based synthetic paper: datasheets 2-5 GPa
+NU = 0.3
+NAME = "synthetic-paper-8mil"
+
+
+def law(beta: np.ndarray) -> np.ndarray:
+    return LAW[0] * np.asarray(beta, dtype=float) + LAW[1]
+
+
+def specimen(beta: float, **changes: Any) -> ReboSpec:
+    return ReboSpec(cone_angle=beta, **{**SPECIMEN, **changes})
+
+
+def sheet_with(crease_width: float, crease_factor: float) -> Sheet:
+    return Sheet(E_MPa=E_NOMINAL_MPA, nu=NU, thickness=SPECIMEN["thickness"], crease_width=crease_width,
+                 crease_factor=crease_factor, density=1350.0, name=NAME,
+                 source=f"E nominal {E_NOMINAL_MPA:g} MPa; crease constants fitted to the paper's law (v{VERSION})")
+
+
+@dataclass(frozen=True)
+class PhysicsFit:
+    version: int
+    sheet: Sheet
+    level: str
+    points: tuple[tuple[float, float, float], ...]       # (beta, K law, K model) N/m
+    singles: tuple[tuple[float, float, float], ...]      # (beta, K reported, K model)
+    pair: tuple[float, float]                            # (K reported, K model) of the juggler pair
+    rms: float                                           # N/m over the law points
+    evaluations: int
+
+    @property
+    def constants(self) -> dict[str, float]:
+        return {"crease_width_mm": self.sheet.crease_width, "crease_factor": self.sheet.crease_factor}
+
+    def to_dict(self) -> dict[str, Any]:
+        def rel(model: float, data: float) -> float:
+            return (model - data) / data
+        return {
+            "version": self.version, "name": self.sheet.name,
+            "fitted": self.constants,
+            "fixed": {"E_MPa": self.sheet.E_MPa, "nu": self.sheet.nu, "thickness_mm": self.sheet.thickness,
+                      "density_kg_m3": self.sheet.density},
+            "model": {"level": self.level, "rig": "bottom ring held, top ring on a rigid plate, twist held, "
+                      "ends clamped", "seam": True},
+            "data": "paper law K = 16.0571 beta - 43.7143 N/m at beta 20..45 deg (specimens a20 b6 dz10 n6 8 layers 0.2 mm)",
+            "law_points": [{"beta_deg": b, "law_N_per_m": k, "model_N_per_m": m, "residual": rel(m, k)}
+                           for b, k, m in self.points],
+            "rms_N_per_m": self.rms,
+            "predictions": {
+                "singles": [{"beta_deg": b, "reported_N_per_m": k, "model_N_per_m": m, "residual": rel(m, k)}
+                            for b, k, m in self.singles],
+                "juggler_pair": {"reported_N_per_m": self.pair[0], "model_N_per_m": self.pair[1],
+                                 "residual": rel(self.pair[1], self.pair[0])},
+                "ratio_K45_over_K25": {"law": float(law(45.0) / law(25.0)),
+                                       "model": self.points[-1][2] / self.points[1][2]},
+            },
+            "evaluations": self.evaluations,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "PhysicsFit":
+        sheet = sheet_with(d["fitted"]["crease_width_mm"], d["fitted"]["crease_factor"])
+        return cls(version=int(d["version"]), sheet=sheet, level=d["model"]["level"],
+                   points=tuple((p["beta_deg"], p["law_N_per_m"], p["model_N_per_m"]) for p in d["law_points"]),
+                   singles=tuple((p["beta_deg"], p["reported_N_per_m"], p["model_N_per_m"])
+                                 for p in d["predictions"]["singles"]),
+                   pair=(d["predictions"]["juggler_pair"]["reported_N_per_m"],
+                         d["predictions"]["juggler_pair"]["model_N_per_m"]),
+                   rms=float(d["rms_N_per_m"]), evaluations=int(d["evaluations"]))
+
+
+def model_curve(sheet: Sheet, level: str = "fast", betas=BETAS) -> np.ndarray:
+    from .model import layer_stiffness
+
+    return np.array([layer_stiffness(specimen(b), sheet, level=level).stiffness for b in betas])
+
+
+def fit(level: str = "fast", grid_w=(0.5, 1.0, 2.0), grid_f=(0.03, 0.1, 0.3),
+        refine: int = 24, log: Callable[[str], None] | None = None) -> PhysicsFit:
+    """Least-squares fit of (crease width, crease factor) to the law (a grid, then Nelder-Mead in logs)."""
+    from scipy.optimize import minimize
+
+    target = law(np.array(BETAS))
+    count = [0]
+
+    def cost(x: np.ndarray) -> float:
+        w, f = float(np.exp(x[0])), float(np.exp(x[1]))
+        try:
+            k = model_curve(sheet_with(w, f), level)
+        except Exception:
+            return 1e12
+        count[0] += 1
+        c = float(np.sum((k - target) ** 2))
+        if log:
+            log(f"w_c {w:.4g} mm, f {f:.4g}: rms {math.sqrt(c / len(k)):.1f} N/m, K = {np.round(k).tolist()}")
+        return c
+
+    starts = [(cost(np.log([w, f])), np.log([w, f])) for w in grid_w for f in grid_f]
+    best = min(starts, key=lambda s: s[0])[1]
+    simplex = np.array([best, best + [0.35, 0.0], best + [0.0, 0.35]])     # steps of 40 % in each constant
+    res = minimize(cost, best, method="Nelder-Mead",
+                   options={"maxfev": refine, "xatol": 0.02, "fatol": 1.0, "initial_simplex": simplex})
+    w, f = float(np.exp(res.x[0])), float(np.exp(res.x[1]))
+    sheet = sheet_with(w, f)
+    k = model_curve(sheet, level)
+    singles = model_curve(sheet, level, [b for b, _ in SINGLES])
+    from .model import layer_stiffness
+    outer, inner, k_pair = PAIR
+    pair_model = sum(layer_stiffness(specimen(p["cone_angle"], base_side=p["base_side"], tuck=p["tuck"]), sheet,
+                                     level=level).stiffness for p in (outer, inner))
+    return PhysicsFit(version=VERSION, sheet=sheet, level=level,
+                      points=tuple((b, float(t), float(m)) for b, t, m in zip(BETAS, target, k)),
+                      singles=tuple((b, kr, float(m)) for (b, kr), m in zip(SINGLES, singles)),
+                      pair=(k_pair, float(pair_model)), rms=float(np.sqrt(np.mean((k - target) ** 2))),
+                      evaluations=count[0])
+
+
+def save_fit(fit_: PhysicsFit, path: str | Path) -> None:
+    Path(path).write_text(json.dumps(fit_.to_dict(), indent=2) + "\n")
+
+
+@lru_cache(maxsize=1)
+def load_fit() -> PhysicsFit:
+    """The packaged fit (``calibration_v1.json``)."""
+    text = resources.files(__package__).joinpath(FILE).read_text()
+    return PhysicsFit.from_dict(json.loads(text))

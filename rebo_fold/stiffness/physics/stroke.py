@@ -1,0 +1,126 @@
+"""Force-stroke and the compressed shape from the physics model.
+
+What is solved and what is not, said plainly:
+
+* the Hookean slope is the shell model's small-strain K (``layer_stiffness``);
+* the end of the Hookean region is the smaller of the curve model's usable
+  stroke and the first bifurcation of the linearised buckling problem, when
+  asked for (``bifurcation=True``; the pre-buckling state is the linear one,
+  so this is an estimate of where a limit point may come, not a path-following
+  solve);
+* lock-up and the solid stack are the stack model of ``stiffness.curve``
+  (plies piling up), not a contact solve.
+
+``compressed_state`` returns the deformed fold3d vertices at a stroke from the
+linear solution; it refuses strokes past the small-rotation range of the
+linear model rather than draw a shape the mechanics did not compute.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ...errors import SpecError
+from ...pattern.double import DoubleSpec
+from ...pattern.spec import ReboSpec
+from ..curve import HOOKEAN_FRACTION, STACK_MODULUS_MPA, ForceStrokeCurve, stack_height
+from ..stress import effective_area
+from .assemble import System
+from .mesh import build_mesh
+from .model import PhysicsModel, sheet_for
+from .solve import first_bifurcation, linear_stiffness
+
+LINEAR_ROTATION_LIMIT = 0.1      # rad: beyond it the linear shape is not the spring's
+
+
+@dataclass(frozen=True)
+class PhysicsCurve(ForceStrokeCurve):
+    """A ForceStrokeCurve whose slope (and optionally the end of its Hookean region) come from the shell model."""
+
+    model: str = ""
+    bifurcation_stroke: float = math.inf         # mm, first bifurcation (linearised), inf if not computed/none
+    discretisation: tuple = field(default=())    # one dict per layer
+    sources: tuple[str, ...] = ()
+
+    @property
+    def usable_stroke(self) -> float:
+        return min(self.hookean_fraction * self.solid_stroke, self.bifurcation_stroke)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = super().to_dict()
+        d.update({"model": self.model, "discretisation": list(self.discretisation),
+                  "first_bifurcation_stroke_mm": None if math.isinf(self.bifurcation_stroke)
+                  else self.bifurcation_stroke, "sources": list(self.sources)})
+        return d
+
+
+def _parts(design: ReboSpec | DoubleSpec) -> dict[str, ReboSpec]:
+    return design.parts() if isinstance(design, DoubleSpec) else {"single": design}
+
+
+def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel | None = None, *,
+                         bifurcation: bool = False, hookean_fraction: float = HOOKEAN_FRACTION,
+                         stack_modulus_MPa: float = STACK_MODULUS_MPA) -> PhysicsCurve:
+    """The force-stroke curve of a single or double spring from the shell model (see module doc)."""
+    model = model or PhysicsModel()
+    parts = _parts(design)
+    results = {name: model.solve(spec) for name, spec in parts.items()}
+    k = sum(r.stiffness for r in results.values())
+    stroke_cr = math.inf
+    if bifurcation:
+        for spec, r in zip(parts.values(), results.values()):
+            level = r.finest.level
+            system = System(build_mesh(spec, level, seam=model.seam), r.sheet, model.rig)
+            stroke_cr = min(stroke_cr, first_bifurcation(system).stroke)
+    specs = list(parts.values())
+    h = stack_height(design)
+    area = sum(effective_area(s) for s in specs) * 1e-6
+    solid = stack_modulus_MPa * 1e6 * area / (h * 1e-3)
+    sources = ["Hookean slope: physics shell model, small strain",
+               "lock-up and solid: stack model (stiffness.curve), not a contact solve"]
+    if bifurcation:
+        sources.append("end of the Hookean region capped at the first bifurcation (linearised buckling)")
+    return PhysicsCurve(stiffness=k, rest_length=specs[0].geometry.rest_length, stack_height=h,
+                        solid_stiffness=solid, hookean_fraction=hookean_fraction, model=model.name,
+                        bifurcation_stroke=stroke_cr,
+                        discretisation=tuple({"part": n, **r.discretisation()} for n, r in results.items()),
+                        sources=tuple(sources))
+
+
+@dataclass(frozen=True)
+class CompressedState:
+    """Deformed positions (mm) of every crease-pattern vertex of each layer at ``stroke``."""
+
+    stroke: float
+    coords: dict[str, np.ndarray]       # part -> (V, 3), the fold3d vertex order
+    force: float                        # N at the stroke (linear)
+    max_stroke: float                   # mm, end of the small-rotation range
+    note: str = "linear (small-strain) displacement field of the shell model"
+
+
+def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel | None = None,
+                     level: int = 3) -> CompressedState:
+    """The spring compressed by ``stroke_mm`` on the fold3d mesh (for exporters: mesh and FOLD frames)."""
+    if isinstance(stroke_mm, bool) or not isinstance(stroke_mm, (int, float)) or not math.isfinite(stroke_mm) \
+            or stroke_mm < 0:
+        raise SpecError("stroke", f"= {stroke_mm!r} must be a number of mm >= 0", "stroke = 2")
+    model = model or PhysicsModel()
+    coords, force, limit = {}, 0.0, math.inf
+    for name, spec in _parts(design).items():
+        mesh = build_mesh(spec, level, seam=model.seam)
+        system = System(mesh, sheet_for(spec, model.sheet), model.rig)
+        lin = linear_stiffness(system)
+        u = (system.T @ lin.u_red).reshape(-1, 6)
+        rot = float(np.abs(u[:, 3:]).max())
+        limit = min(limit, LINEAR_ROTATION_LIMIT / rot if rot > 0 else math.inf)
+        coords[name] = mesh.xyz[mesh.vertex_node] + stroke_mm * u[mesh.vertex_node, :3]
+        force += lin.stiffness * 1e-3 * stroke_mm
+    if stroke_mm > limit:
+        raise SpecError("stroke", f"= {stroke_mm:g} mm is past the small-rotation range of the linear model "
+                        f"({limit:.2f} mm: rotations reach {LINEAR_ROTATION_LIMIT} rad)",
+                        f"stroke <= {math.floor(limit * 100) / 100:.2f}")
+    return CompressedState(stroke=float(stroke_mm), coords=coords, force=force, max_stroke=limit)
