@@ -41,7 +41,10 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default="docs/img")
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--only", choices=("convergence", "calibration", "scaling", "fe"), action="append",
+                    help="run only these parts (repeatable)")
     args = ap.parse_args()
+    parts = set(args.only or ("convergence", "calibration", "scaling", "fe"))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     import matplotlib
@@ -49,6 +52,18 @@ def main() -> None:
     import matplotlib.pyplot as plt
 
     t0 = time.perf_counter()
+    if "convergence" in parts:
+        _convergence_part(args, out, plt)
+    if "calibration" in parts:
+        _calibration_part(out, plt)
+    if "scaling" in parts:
+        _scaling_part(out, plt)
+    if "fe" in parts:
+        _fe_part()
+    print(f"\n(done in {time.perf_counter() - t0:.0f} s)")
+
+
+def _convergence_part(args, out, plt) -> None:
     levels = (2, 3, 4, 6) if args.quick else (2, 3, 4, 6, 8)
     conv = convergence(levels)
     fine, prev = levels[-1], levels[-2]
@@ -74,7 +89,8 @@ def main() -> None:
     fig.savefig(out / "physics-convergence.png")
     plt.close(fig)
 
-    # calibration
+
+def _calibration_part(out, plt) -> None:
     fit = calibration.load_fit()
     d = fit.to_dict()
     print("\n| beta | law N/m | model N/m | residual |\n|---|---|---|---|")
@@ -117,8 +133,11 @@ def main() -> None:
     fig.savefig(out / "physics-energy.png")
     plt.close(fig)
 
-    # scaling laws
-    sheet = fit.sheet
+
+def _scaling_part(out, plt) -> None:
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    sheet = calibration.load_fit().sheet
     base = scaling.reference_spec(sheet)
     sweeps = {
         "thickness": ((0.1, 0.15, 0.2, 0.3, 0.4), "sheet thickness t (mm)"),
@@ -138,6 +157,9 @@ def main() -> None:
         ax.loglog(values, k, "o-")
         ax.loglog(values, law(values), "k:", lw=0.8)
         ax.set_title(f"{label}: p = {law.exponent:.2f}", fontsize=8)
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_formatter(ScalarFormatter())
+            axis.set_minor_formatter(NullFormatter())
         ax.tick_params(labelsize=7)
         ax.grid(alpha=0.3, which="both")
     axes.ravel()[-1].axis("off")
@@ -146,7 +168,9 @@ def main() -> None:
     fig.savefig(out / "physics-scaling.png")
     plt.close(fig)
 
-    # OpenSees agreement (2 layers)
+
+def _fe_part() -> None:
+    sheet = calibration.load_fit().sheet
     from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
 
     print("\n| beta | a mm | t mm | fast model N/m | ShellDKGT same mesh | ASDShellT3 | level |\n|---|---|---|---|---|---|---|")
@@ -159,7 +183,6 @@ def main() -> None:
                 r1, r2 = reference_stiffness(s, "ShellDKGT"), reference_stiffness(s, "ASDShellT3")
                 print(f"| {b:g} | {a:g} | {t:g} | {k:.2f} | {100 * (r1.stiffness / k - 1):+.1e} % | "
                       f"{100 * (r2.stiffness / k - 1):+.2f} % | 6 |", flush=True)
-    print(f"\n(done in {time.perf_counter() - t0:.0f} s)")
 
 
 if __name__ == "__main__":

@@ -163,20 +163,25 @@ class System:
 
     # -- energies --------------------------------------------------------------
     def energy_split(self, u_red: np.ndarray) -> dict[str, float]:
-        """Strain energy (N mm) by mechanism: membrane (stretching), bending, creases; and by ply kind."""
+        """Strain energy (N mm) by mechanism: membrane (stretching), bending, creases (and the creases by
+        mode: fold, opening along chord and bisector, shear along the axis, twist); and by ply kind."""
         m = self.mesh
         R, Km, Kb = self.element_data
         u = (self.T @ u_red).reshape(-1, 6)
-        ue = u[m.tri]                                               # (E, 3, 6)
-        ul = np.concatenate([np.einsum("eij,enj->eni", R, ue[:, :, :3]),
-                             np.einsum("eij,enj->eni", R, ue[:, :, 3:])], axis=2).reshape(len(m.tri), 18)
+        ul = el.to_local(R, u[m.tri])
         um, ub = ul[:, el.MEMBRANE_DOFS], ul[:, el.BENDING_DOFS]
         em = 0.5 * np.einsum("ei,eij,ej->e", um, Km, um)
         eb = 0.5 * np.einsum("ei,eij,ej->e", ub, Kb, ub)
-        blocks, sd = self.crease_blocks()
-        us = u.ravel()[sd]
-        ec = 0.5 * np.einsum("pi,pij,pj->p", us, blocks, us)
-        out = {"stretching": float(em.sum()), "bending": float(eb.sum()), "creases": float(ec.sum())}
+        # crease energy by mode: relative motion of each pair in its (axis, chord, bisector) frame
+        F = self.frame
+        dt = np.einsum("pij,pj->pi", F, u[self.pb, :3] - u[self.pa, :3])
+        dr = np.einsum("pij,pj->pi", F, u[self.pb, 3:] - u[self.pa, 3:])
+        et = 0.5 * self.k_trans * self.length[:, None] * dt ** 2
+        er = 0.5 * self.k_rot * self.length[:, None] * dr ** 2
+        ec = et.sum(axis=1) + er.sum(axis=1)
+        out = {"stretching": float(em.sum()), "bending": float(eb.sum()), "creases": float(ec.sum()),
+               "crease_fold": float(er[:, 0].sum()), "crease_opening": float(et[:, 1:].sum()),
+               "crease_shear": float(et[:, 0].sum()), "crease_twist": float(er[:, 1:].sum())}
         from .mesh import KINDS
         for i, kind in enumerate(KINDS):
             sel = m.tri_kind == i

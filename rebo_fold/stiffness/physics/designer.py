@@ -105,7 +105,12 @@ def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpac
                             layer_height=float(c["layer_height"][i]), cone_angle=round(float(beta), 2),
                             base_side=float(c["base_side"][i]), tuck=float(c["tuck"][i]),
                             thickness=sheet.thickness, glue_tab=min(6.0, 0.9 * float(c["base_side"][i])))
-        spec = _solve_beta(m, make, float(c["cone_angle"][i]), target, tolerance, space)
+        sg = surr[int(c["sheet"][i])]
+        b_i = float(c["cone_angle"][i])
+        args = (c["n_sides"][i], c["base_side"][i], c["layer_height"][i])
+        slope = (np.log(sg.predict(*args, b_i + 1.0, space.n_layers)) -
+                 np.log(sg.predict(*args, b_i - 1.0, space.n_layers))) / 2.0
+        spec = _solve_beta(m, make, b_i, target, tolerance, space, float(slope))
         if spec is None:
             continue
         r = m.solve(spec)
@@ -131,15 +136,16 @@ def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpac
 
 
 def _solve_beta(model, make, beta0: float, target: float, tolerance: float, space: DesignSpace,
-                iterations: int = 5) -> ReboSpec | None:
-    """Secant iteration on log K(beta) with the full model."""
+                slope0: float, iterations: int = 4) -> ReboSpec | None:
+    """Secant iteration on log K(beta) with the full model; the first step uses the surrogate's slope."""
     lo, hi = space.cone_angle
     try:
         b0 = float(np.clip(beta0, lo, hi))
         k0 = model.solve(make(b0)).stiffness
         if abs(k0 - target) / target <= tolerance:
             return make(b0)
-        b1 = float(np.clip(b0 + (3.0 if k0 < target else -3.0), lo, hi))
+        step = (math.log(target) - math.log(k0)) / slope0 if slope0 > 0 else (3.0 if k0 < target else -3.0)
+        b1 = float(np.clip(b0 + step, lo, hi))
         for _ in range(iterations):
             k1 = model.solve(make(b1)).stiffness
             if abs(k1 - target) / target <= tolerance:

@@ -159,6 +159,12 @@ def to_global(K_local: np.ndarray, R: np.ndarray) -> np.ndarray:
     return np.einsum("eji,eajbk,ekl->eaibl", R, K5, R, optimize=True).reshape(-1, 18, 18)
 
 
+def to_local(R: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Element DOF vectors (E, 18) in each element's frame from global nodal values (E, 3, 6)."""
+    return np.concatenate([np.einsum("eij,enj->eni", R, u[:, :, :3]),
+                           np.einsum("eij,enj->eni", R, u[:, :, 3:])], axis=2).reshape(len(R), 18)
+
+
 def shell_stiffness(x: np.ndarray, E: np.ndarray, nu: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Global (E, 18, 18) stiffness of flat shell triangles with corners ``x`` (E, 3, 3)."""
     R, xy, area = frames(x)

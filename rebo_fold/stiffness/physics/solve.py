@@ -97,9 +97,7 @@ def geometric_stiffness(system: System, u_red: np.ndarray) -> sp.csr_matrix:
 
     m = system.mesh
     R, xy, area = el.frames(m.xyz[m.tri])
-    u = (system.T @ u_red).reshape(-1, 6)[m.tri]                         # (E, 3, 6)
-    ul = np.concatenate([np.einsum("eij,enj->eni", R, u[:, :, :3]),
-                         np.einsum("eij,enj->eni", R, u[:, :, 3:])], axis=2).reshape(len(m.tri), 18)
+    ul = el.to_local(R, (system.T @ u_red).reshape(-1, 6)[m.tri])
     s = system.sheet
     ne = len(area)
     Dm = el.membrane_dmatrix(np.full(ne, s.E_MPa), np.full(ne, s.nu), np.full(ne, s.thickness))
