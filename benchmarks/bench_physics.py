@@ -69,9 +69,17 @@ def main() -> None:
             for element in ("ShellDKGT", "ASDShellT3"):
                 ref = reference_stiffness(system, element)
                 rows.append((f"OpenSees {element}, level {level}: {ref.stiffness:.1f} N/m "
-                             f"({100 * (ref.stiffness / k - 1):+.2g} % vs fast model)", ref.seconds, None, ""))
+                             f"({100 * (ref.stiffness / k - 1):+.2g} % vs this model, same mesh)", ref.seconds, None, ""))
     except Exception as exc:                       # the fe extra is optional outside CI
         rows.append((f"OpenSees not run: {exc}", float("nan"), None, ""))
+    from rebo_fold.stiffness import design
+    from rebo_fold.stiffness.physics import scaling
+
+    model_mod._solve_level.cache_clear()
+    scaling._surrogate.cache_clear()
+    t, res = timed(lambda: design(3000.0, model=PhysicsModel(sheet=sheet)), repeat=1)
+    rows.append((f"design(3000 N/m, physics), cold caches: {len(res.designs)} designs", t, None,
+                 f"best {res.best.spec.n_sides} sides, {res.best.stiffness:.0f} N/m"))
     for n_layers in (2, 4, 8, 16):
         sp_ = spec.replace(n_layers=n_layers)
         s = steps(sp_, 3, sheet)

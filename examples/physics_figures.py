@@ -135,8 +135,6 @@ def _calibration_part(out, plt) -> None:
 
 
 def _scaling_part(out, plt) -> None:
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
-
     sheet = calibration.load_fit().sheet
     base = scaling.reference_spec(sheet)
     sweeps = {
@@ -154,14 +152,13 @@ def _scaling_part(out, plt) -> None:
         k = scaling.sweep(param, values, sheet, base=base)
         law = scaling.power_law(values, k)
         print(f"| {param} | {law.range[0]:g}-{law.range[1]:g} | {law.exponent:.2f} | {law.r_squared:.3f} |", flush=True)
-        ax.loglog(values, k, "o-")
-        ax.loglog(values, law(values), "k:", lw=0.8)
-        ax.set_title(f"{label}: p = {law.exponent:.2f}", fontsize=8)
-        for axis in (ax.xaxis, ax.yaxis):
-            axis.set_major_formatter(ScalarFormatter())
-            axis.set_minor_formatter(NullFormatter())
+        ax.plot(values, k, "o-", label="shell model")
+        xs = np.linspace(min(values), max(values), 60)
+        ax.plot(xs, law(xs), "k:", lw=0.8, label="fitted power law")
+        ax.set_title(f"{label}: K ~ x^{law.exponent:.2f}", fontsize=8)
         ax.tick_params(labelsize=7)
         ax.grid(alpha=0.3, which="both")
+    axes.ravel()[0].legend(fontsize=6)
     axes.ravel()[-1].axis("off")
     fig.suptitle(f"Scaling of K (N/m) around the reference spring ({sheet.name})", fontsize=10)
     fig.tight_layout()

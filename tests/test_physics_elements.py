@@ -154,3 +154,18 @@ def test_importing_the_stiffness_packages_builds_nothing_and_loads_no_engine():
             "assert 'openseespy' not in sys.modules and 'cholespy' not in sys.modules; "
             "assert not any(m.startswith('rebo_fold.stiffness.physics.') for m in sys.modules)")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=str(__import__("pathlib").Path(__file__).parents[1]))
+
+
+def test_a_failed_solve_is_a_spec_error_naming_the_step_and_the_last_converged_stroke():
+    from rebo_fold.stiffness.physics.solve import SolveError
+
+    err = SolveError("step 7 of the stroke", "Newton did not converge", last_stroke=12.5)
+    assert isinstance(err, SpecError)                       # the CLI prints it as one line and exits 2
+    assert "step 7 of the stroke" in str(err) and "last converged stroke 12.500 mm" in str(err)
+
+
+def test_the_stiffness_package_offers_the_physics_model_lazily():
+    import rebo_fold.stiffness as st
+    from rebo_fold.stiffness.physics.model import PhysicsModel
+
+    assert st.PhysicsModel is PhysicsModel

@@ -122,6 +122,7 @@ class System:
         r, c, v = (np.concatenate(z) for z in (rows, cols, vals))
         self.T = sp.csr_matrix((v, (r, c)), shape=(6 * n, self.n_red))
 
+
     def crease_blocks(self) -> tuple[np.ndarray, np.ndarray]:
         """(P, 12, 12) spring matrices of the crease pairs and their (P, 12) DOFs."""
         F = self.frame
@@ -144,19 +145,22 @@ class System:
         Km, Kb = el.local_stiffness(xy, area, np.full(ne, s.E_MPa), np.full(ne, s.nu), np.full(ne, s.thickness))
         return R, Km, Kb
 
-    def full_stiffness(self) -> sp.csr_matrix:
-        """(6N, 6N) stiffness of the elements and the end-point crease springs (N/mm, N mm/rad)."""
+    def _entries(self):
+        """(values, row DOF, column DOF) of every element and crease-spring matrix entry (full DOFs)."""
         m = self.mesh
         R, Km, Kb = self.element_data
         Ke = el.to_global(el.expand(Km, Kb), R)
         dofs = (6 * m.tri[:, :, None] + np.arange(6)[None, None, :]).reshape(len(m.tri), 18)
-        r = np.repeat(dofs, 18, axis=1).ravel()
-        c = np.tile(dofs, (1, 18)).ravel()
-        K = sp.coo_matrix((Ke.ravel(), (r, c)), shape=(6 * m.n_nodes,) * 2)
         blocks, sd = self.crease_blocks()
-        Ks = sp.coo_matrix((blocks.ravel(), (np.repeat(sd, 12, 1).ravel(), np.tile(sd, (1, 12)).ravel())),
-                           shape=K.shape)
-        return (K + Ks).tocsr()
+        vals = np.concatenate([Ke.ravel(), blocks.ravel()])
+        rows = np.concatenate([np.repeat(dofs, 18, axis=1).ravel(), np.repeat(sd, 12, 1).ravel()])
+        cols = np.concatenate([np.tile(dofs, (1, 18)).ravel(), np.tile(sd, (1, 12)).ravel()])
+        return vals, rows, cols
+
+    def full_stiffness(self) -> sp.csr_matrix:
+        """(6N, 6N) stiffness of the elements and the crease springs (N/mm, N mm/rad), no rig."""
+        v, r, c = self._entries()
+        return sp.csr_matrix((v, (r, c)), shape=(6 * self.mesh.n_nodes,) * 2)
 
     def reduced_stiffness(self) -> sp.csr_matrix:
         return (self.T.T @ self.full_stiffness() @ self.T).tocsr()
