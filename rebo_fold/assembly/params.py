@@ -20,8 +20,8 @@ from ..validate import number
 
 # The range of each parameter: a bench-top robot, not a typo (mm, N/m).  A spring softer than
 # 10 N/m cannot throw a ball: the hit would last minutes.
-LIMITS = {"d": (0.0, 1000.0, "mm"), "l_max": (0.0, 2000.0, "mm"), "l_min": (0.0, 2000.0, "mm"),
-          "pulley_radius": (0.0, 500.0, "mm"), "spring_stiffness": (10.0, 1e6, "N/m")}
+LIMITS = {"d": (1.0, 1000.0, "mm"), "l_max": (1.0, 2000.0, "mm"), "l_min": (0.1, 2000.0, "mm"),
+          "pulley_radius": (0.5, 500.0, "mm"), "spring_stiffness": (10.0, 1e6, "N/m")}
 
 
 @dataclass(frozen=True)
@@ -45,8 +45,7 @@ class JugglerParams:
         for name, (lo, hi, unit) in LIMITS.items():
             value = getattr(self, name)
             value = value.item() if hasattr(value, "item") else value      # numpy scalars become floats
-            object.__setattr__(self, name, number(value, name, lo, hi, lo_open=lo == 0.0, unit=unit,
-                                                  example=getattr(JugglerParams, name)))
+            object.__setattr__(self, name, number(value, name, lo, hi, unit=unit, example=getattr(JugglerParams, name)))
         if self.l_min >= self.l_max:
             raise SpecError("l_min", f"= {self.l_min} mm must be below l_max = {self.l_max} mm",
                             f"l_min = {0.75 * self.l_max:g}")
@@ -103,7 +102,7 @@ class JugglerParams:
         compressed until the spring force ``K_s·(l_max − l)`` equals the tendon
         force ``tau_c / r_p``.
         """
-        torque_limit = number(torque_limit, "torque_limit", 0.0, 100.0, lo_open=True, unit="N·m", example=0.2277)
+        torque_limit = number(torque_limit, "torque_limit", 1e-4, 100.0, unit="N·m", example=0.2277)
         kwargs.pop("l_min", None)
         # Validate the other fields first (with a placeholder l_min just below l_max).
         l_max = float(kwargs.get("l_max", cls.l_max))

@@ -125,12 +125,13 @@ def trajectory(params: Any, kind: TrajectoryKind, *, radius: float | None = None
     from ..formats.csv import trajectory_csv
     from ..formats.strict_json import dumps, json_ready
 
-    period = number(period, "period", 0.0, 3600.0, lo_open=True, unit="s", example=2.0)
-    cycles = number(cycles, "cycles", 0.0, 1000.0, lo_open=True, example=1.0)
-    rate = number(rate, "rate", 0.0, 1e5, lo_open=True, unit="Hz", example=100.0)
-    speed = number(speed, "speed", 0.0, 1e4, lo_open=True, unit="mm/s", example=20.0)
+    # the smallest values are what a motor can be told at all; below them the samples fall on top of each other
+    period = number(period, "period", 0.01, 3600.0, unit="s", example=2.0)
+    cycles = number(cycles, "cycles", 0.01, 1000.0, example=1.0)
+    rate = number(rate, "rate", 1.0, 1e5, unit="Hz", example=100.0)
+    speed = number(speed, "speed", 0.01, 1e4, unit="mm/s", example=20.0)
     if radius is not None:
-        radius = number(radius, "radius", 0.0, 1000.0, lo_open=True, unit="mm", example=7.0)
+        radius = number(radius, "radius", 0.01, 1000.0, unit="mm", example=7.0)
     if center is not None:
         center = [number(c, "center", -1e4, 1e4, unit="mm", example=0.0) for c in center]
     count = None
@@ -213,10 +214,10 @@ def juggle(params: Any, *, ball: Ball = Ball.SHOT_1KG, precompression: float = 1
     paddle_mass = number(paddle_mass, "paddle_mass", 0.0, 100.0, unit="kg", example=0.0)
     start_apex = number(start_apex, "start_apex", -1e4, 1e5, unit="mm", example=100.0)
     if mass is not None:
-        mass = number(mass, "mass", 0.0, 100.0, lo_open=True, unit="kg", example=1.0)
+        mass = number(mass, "mass", 0.001, 100.0, unit="kg", example=1.0)           # a gram to a heavy shot
     if restitution is not None:
-        restitution = number(restitution, "restitution", 0.0, 1.0, lo_open=True, example=0.9)
-    precompression = number(precompression, "precompression", 0.0, 1e4, lo_open=True, unit="mm", example=12.5)
+        restitution = number(restitution, "restitution", 0.01, 1.0, example=0.9)
+    precompression = number(precompression, "precompression", 0.01, 1e4, unit="mm", example=12.5)
     chosen = get_ball(ball)
     if restitution is not None or mass is not None:
         chosen = BallSpec(chosen.name, chosen.mass if mass is None else mass,

@@ -51,8 +51,7 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
 
     springs, stacked = _count(springs, "springs"), _count(stacked, "stacked")
     if hookean_fraction is not None:
-        hookean_fraction = number(hookean_fraction, "hookean_fraction", 0.0, 1.0, lo_open=True, hi_open=True,
-                                  example=0.8)
+        hookean_fraction = number(hookean_fraction, "hookean_fraction", 0.05, 0.99, example=0.8)
     model = _model_or_law(model)
     pred = predict(design, model)
     curve = force_stroke(design, model, stiffness=pred.stiffness,
