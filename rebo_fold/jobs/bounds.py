@@ -33,23 +33,23 @@ class Bound:
                            "to run it anyway", example)
 
 
-# pattern cells: one grid cell is one face of a half-layer column; 24 x 200 (4800) takes about 2 s
-PATTERN_CELLS = Bound("pattern cells (sides x layers, summed over the parts)", 20000, "about 10 s and 35 MB",
+# Each cost is measured at the limit by benchmarks/bench_bounds.py on a 2-core machine.
+# pattern cells: one grid cell is one face of a half-layer column
+PATTERN_CELLS = Bound("pattern cells (sides x layers, summed over the parts)", 20000, "about 9 s and 34 MB",
                       "n_layers", "use fewer --layers or --sides")
-PERFORATION_DASHES = Bound("perforation dashes", 300000, "about 10 s", "perforation",
+PERFORATION_DASHES = Bound("perforation dashes", 300000, "about 13 s and 41 MB", "perforation",
                            "use longer --perforate cuts and bridges")
-# folded meshes and solids: 24 x 200 takes about 8 s
-FOLD_CELLS = Bound("folded cells (sides x layers, summed over the parts)", 5000, "about 10 s", "n_layers",
+FOLD_CELLS = Bound("folded cells (sides x layers, summed over the parts)", 5000, "about 15 s", "n_layers",
                    "use fewer --layers or --sides")
-# the cutter's sheets: a tiled page takes about 0.08 s; nesting thousands of copies takes long too
-TILED_PAGES = Bound("tiled PDF pages (per sheet of each material)", 150, "about 12 s", "formats",
+# the cutter's sheets: a tiled page takes about 0.1 s; nesting thousands of copies takes long too
+TILED_PAGES = Bound("tiled PDF pages (per sheet of each material)", 150, "about 16 s", "formats",
                     "use a smaller --bed or larger --paper, or leave tiled out of --format")
-BUILD_PARTS = Bound("part copies to nest", 2000, "about 20 s", "count", "use a lower --count")
-# the juggler: 1,000 bounces take about 1.3 s; a 200 x 200 mesh per face about 4 s; CSV rows cost 110 bytes
-JUGGLE_BOUNCES = Bound("bounces", 10000, "about 15 s", "bounces", "use fewer --bounces")
-WORKSPACE_CELLS = Bound("workspace mesh cells (6 faces x resolution^2)", 6 * 200 ** 2, "about 4 s",
+BUILD_PARTS = Bound("part copies to nest", 1000, "about 20 s", "count", "use a lower --count")
+# the juggler: bounces, the workspace mesh and trajectory samples (a CSV row is about 105 bytes)
+JUGGLE_BOUNCES = Bound("bounces", 10000, "about 10 s", "bounces", "use fewer --bounces")
+WORKSPACE_CELLS = Bound("workspace mesh cells (6 faces x resolution^2)", 6 * 200 ** 2, "about 3 s and 34 MB",
                         "mesh_resolution", "use a lower --mesh-resolution")
-TRAJECTORY_SAMPLES = Bound("trajectory samples (duration x rate)", 200000, "about 2 s and 25 MB of CSV",
+TRAJECTORY_SAMPLES = Bound("trajectory samples (duration x rate)", 200000, "about 1 s and 21 MB of CSV",
                            "rate", "use a lower --rate, --cycles or --period")
 
 
