@@ -11,6 +11,8 @@ warning on the terminal, no hang):
 
 ``HYPOTHESIS_PROFILE=long`` runs many more examples (see the closing note of
 the robustness issue); the default profile keeps CI within a few minutes.
+With ``REBO_PROPERTY_LOG=FILE`` every example appends ``outcome seconds args``
+to FILE, for counting outcome classes and finding the slowest accepted job.
 """
 
 from __future__ import annotations
@@ -125,6 +127,13 @@ def invocation(draw, name: str) -> list[str]:
     return args
 
 
+def _log(outcome: str, seconds: float, args: list[str]) -> None:
+    path = os.environ.get("REBO_PROPERTY_LOG")
+    if path:
+        with open(path, "a") as fh:
+            fh.write(f"{outcome}\t{seconds:.3f}\t{json.dumps(args)}\n")
+
+
 def _strict(text: str):
     def refuse(token):
         raise ValueError(f"non-strict JSON constant {token}")
@@ -184,6 +193,8 @@ def run_and_classify(args: list[str]) -> str:
         finally:
             os.chdir(cwd)
         assert took < EXAMPLE_SECONDS, f"{args} took {took:.0f} s"
+        _log("accepted" if res.exit_code == 0 else "refused" if res.exit_code == 2 else f"exit-{res.exit_code}",
+             took, args)
         assert res.exception is None or isinstance(res.exception, SystemExit), \
             f"{args} raised {type(res.exception).__name__}: {res.exception}"
         assert "Warning" not in res.stderr and "Traceback" not in res.output, f"{args}:\n{res.stderr}"
