@@ -23,6 +23,7 @@ import math
 import os
 import tempfile
 import time
+import warnings
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -188,7 +189,9 @@ def run_and_classify(args: list[str]) -> str:
         os.chdir(tmp)
         try:
             t = time.perf_counter()
-            res = CliRunner().invoke(app, args)
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")           # every warning, not just its first time in the process
+                res = CliRunner().invoke(app, args)
             took = time.perf_counter() - t
         finally:
             os.chdir(cwd)
@@ -198,6 +201,7 @@ def run_and_classify(args: list[str]) -> str:
         assert res.exception is None or isinstance(res.exception, SystemExit), \
             f"{args} raised {type(res.exception).__name__}: {res.exception}"
         assert "Warning" not in res.stderr and "Traceback" not in res.output, f"{args}:\n{res.stderr}"
+        assert not caught, f"{args} warned: {[str(w.message) for w in caught][:3]}"
         written = sorted(p for p in Path(tmp).rglob("*") if p.is_file())
         if res.exit_code == 2:
             lines = res.stderr.strip().splitlines()

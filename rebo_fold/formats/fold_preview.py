@@ -48,9 +48,10 @@ def _draw(ax, layers, view: str, alpha: float) -> None:
         keep = np.ones(len(faces), dtype=bool)
         if view == "cut-away":      # drop faces on the viewer's side of the axis
             keep = np.asarray([f.mean(axis=0) @ toward < 0 for f in faces])
+        # limits are set below, from the mesh: no autoscaling (on an empty data box it overflows)
         ax.add_collection3d(Poly3DCollection([f for f, k in zip(faces, keep) if k], alpha=alpha,
                                              facecolor=LAYER_FACE.get(layer.part, "#cccccc"),
-                                             edgecolor="none"))
+                                             edgecolor="none"), autolim=False)
         e = layer.pattern.edges_vertices
         seg = x[e]
         if view == "cut-away":
@@ -60,7 +61,8 @@ def _draw(ax, layers, view: str, alpha: float) -> None:
         for ci, name in enumerate(CLASSES):
             sel = (layer.pattern.edges_class == ci) & seg_keep
             if sel.any():
-                ax.add_collection3d(Line3DCollection(seg[sel], colors=CLASS_COLOURS[name], linewidths=0.6))
+                ax.add_collection3d(Line3DCollection(seg[sel], colors=CLASS_COLOURS[name], linewidths=0.6),
+                                    autolim=False)
     pts = np.concatenate([layer.coords3d for layer in layers])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     mid, half = (lo + hi) / 2, (hi - lo) / 2

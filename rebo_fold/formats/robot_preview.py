@@ -38,7 +38,7 @@ def preview_png(parts: list[Part], title: str = "REBO juggler at rest", dpi: int
         base = np.asarray(COLOURS[part.kind][:3]) / 255.0
         alpha = COLOURS[part.kind][3] / 255.0
         colours = np.column_stack([np.clip(base * shade[:, None], 0, 1), np.full(len(tri), alpha)])
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=colours, edgecolors="none"))
+        ax.add_collection3d(Poly3DCollection(tri, facecolors=colours, edgecolors="none"), autolim=False)
         lo, hi = np.minimum(lo, m.bounds[0]), np.maximum(hi, m.bounds[1])
     centre, half = (lo + hi) / 2.0, (hi - lo).max() / 2.0
     ax.set_xlim(centre[0] - half, centre[0] + half)
