@@ -53,7 +53,8 @@ def main() -> None:
     for level in (3, CONVERGED_LEVEL):
         s = steps(spec, level, sheet)
         for key in ("mesh", "springs+rig", "assembly", "factorisation", "back-substitution"):
-            rows.append((f"level {level}: {key} ({s['nodes']} nodes, {s['dofs']} DOFs, {s['backend']})", s[key], None, ""))
+            rows.append((f"level {level}: {key} ({s['nodes']} nodes, {s['dofs']} DOFs, {s['backend']})",
+                         s[key], None, ""))
     from rebo_fold.stiffness.physics import model as model_mod
 
     def fresh(level):
@@ -80,7 +81,8 @@ def main() -> None:
             for element in ("ShellDKGT", "ASDShellT3"):
                 ref = reference_stiffness(system, element)
                 rows.append((f"OpenSees {element}, level {level}: {ref.stiffness:.1f} N/m "
-                             f"({100 * (ref.stiffness / k - 1):+.2g} % vs this model, same mesh)", ref.seconds, None, ""))
+                             f"({100 * (ref.stiffness / k - 1):+.2g} % vs this model, same mesh)",
+                             ref.seconds, None, ""))
     except Exception as exc:                       # the fe extra is optional outside CI
         rows.append((f"OpenSees not run: {exc}", float("nan"), None, ""))
     from rebo_fold.stiffness import design

@@ -67,7 +67,8 @@ def _convergence_part(args, out, plt) -> None:
     levels = (2, 3, 4, 6) if args.quick else (2, 3, 4, 6, 8)
     conv = convergence(levels)
     fine, prev = levels[-1], levels[-2]
-    print("\n| spring | " + " | ".join(f"level {lv}" for lv in levels) + f" | change {prev}->{fine} | fast | fast vs {fine} | elements/DOFs at {fine} |")
+    head = " | ".join(f"level {lv}" for lv in levels)
+    print(f"\n| spring | {head} | change {prev}->{fine} | fast | fast vs {fine} | elements/DOFs at {fine} |")
     print("|" + "---|" * (len(levels) + 5))
     for name, (ks, fast) in conv.items():
         kf, kp = ks[fine].stiffness, ks[prev].stiffness
@@ -76,7 +77,7 @@ def _convergence_part(args, out, plt) -> None:
               + f" | {100 * (kp / kf - 1):+.2f} % | {fast.stiffness:.1f} | {100 * (fast.stiffness / kf - 1):+.2f} % "
               f"| {lv.elements} / {lv.dofs} |")
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
-    for name, (ks, fast) in conv.items():
+    for name, (ks, _fast) in conv.items():
         h = [1 / lv for lv in levels]
         ax.plot(h, [ks[lv].stiffness / ks[fine].stiffness for lv in levels], "o-", ms=3, label=name)
     ax.set_xlabel("element size / slant edge (1 / level)")
@@ -95,12 +96,14 @@ def _calibration_part(out, plt) -> None:
     d = fit.to_dict()
     print("\n| beta | law N/m | model N/m | residual |\n|---|---|---|---|")
     for p in d["law_points"]:
-        print(f"| {p['beta_deg']:g} | {p['law_N_per_m']:.1f} | {p['model_N_per_m']:.1f} | {100 * p['residual']:+.1f} % |")
+        print(f"| {p['beta_deg']:g} | {p['law_N_per_m']:.1f} | {p['model_N_per_m']:.1f} | "
+              f"{100 * p['residual']:+.1f} % |")
     for p in d["predictions"]["singles"]:
         print(f"| single {p['beta_deg']:g} (reported) | {p['reported_N_per_m']:.0f} | {p['model_N_per_m']:.1f} | "
               f"{100 * p['residual']:+.1f} % |")
     jp = d["predictions"]["juggler_pair"]
-    print(f"| juggler pair (reported) | {jp['reported_N_per_m']:.0f} | {jp['model_N_per_m']:.1f} | {100 * jp['residual']:+.1f} % |")
+    print(f"| juggler pair (reported) | {jp['reported_N_per_m']:.0f} | {jp['model_N_per_m']:.1f} | "
+          f"{100 * jp['residual']:+.1f} % |")
     betas = np.arange(20, 61, 5.0)
     kb = [layer_stiffness(calibration.specimen(b)) for b in betas]
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
@@ -170,7 +173,8 @@ def _fe_part() -> None:
     sheet = calibration.load_fit().sheet
     from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
 
-    print("\n| beta | a mm | t mm | fast model N/m | ShellDKGT same mesh | ASDShellT3 | level |\n|---|---|---|---|---|---|---|")
+    print("\n| beta | a mm | t mm | fast model N/m | ShellDKGT same mesh | ASDShellT3 | level |")
+    print("|---|---|---|---|---|---|---|")
     for b in (20.0, 45.0):
         for a in (20.0, 30.0):
             for t in (0.2, 0.3):

@@ -261,7 +261,7 @@ def predict(design: Any, model: StiffnessModel = PAPER_LAW) -> Prediction:
         flags.extend(prefix + x for x in f)
         if hasattr(model, "notes"):          # e.g. the physics model's discretisation and rig
             extra.extend(prefix + x for x in model.notes(spec))
-    notes = ("concentric layers act as parallel springs: stiffness adds",) if len(parts) > 1 else ()
+    notes: tuple[str, ...] = ("concentric layers act as parallel springs: stiffness adds",) if len(parts) > 1 else ()
     notes += tuple(extra)
     beta_max = max(s.cone_angle for s in parts.values())
     return Prediction(stiffness=parallel(*(k for _, k in values)), model=model.name, flags=tuple(flags),

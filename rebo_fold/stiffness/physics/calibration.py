@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ...pattern.spec import ReboSpec
 from .sheet import Sheet
@@ -41,7 +42,7 @@ NU = 0.3
 NAME = "synthetic-paper-8mil"
 
 
-def law(beta: np.ndarray) -> np.ndarray:
+def law(beta: npt.ArrayLike) -> np.ndarray:
     return LAW[0] * np.asarray(beta, dtype=float) + LAW[1]
 
 
@@ -80,7 +81,8 @@ class PhysicsFit:
                       "density_kg_m3": self.sheet.density},
             "model": {"level": self.level, "rig": "bottom ring held, top ring on a rigid plate, twist held, "
                       "ends clamped", "seam": True},
-            "data": "paper law K = 16.0571 beta - 43.7143 N/m at beta 20..45 deg (specimens a20 b6 dz10 n6 8 layers 0.2 mm)",
+            "data": "paper law K = 16.0571 beta - 43.7143 N/m at beta 20..45 deg "
+                    "(specimens a20 b6 dz10 n6 8 layers 0.2 mm)",
             "law_points": [{"beta_deg": b, "law_N_per_m": k, "model_N_per_m": m, "residual": rel(m, k)}
                            for b, k, m in self.points],
             "rms_N_per_m": self.rms,

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -63,6 +64,13 @@ def _candidates(space: DesignSpace, sheets: list[Sheet], step: float = 0.5):
             "tuck": tuck[ok], "thickness": t[ok]}
 
 
+def _candidate_spec(n_sides: int, n_layers: int, layer_height: float, base_side: float, tuck: float,
+                    thickness: float, beta: float) -> ReboSpec:
+    """One candidate of the design space at cone angle ``beta`` (deg, rounded to 0.01)."""
+    return ReboSpec(n_sides=n_sides, n_layers=n_layers, layer_height=layer_height, cone_angle=round(float(beta), 2),
+                    base_side=base_side, tuck=tuck, thickness=thickness, glue_tab=min(6.0, 0.9 * base_side))
+
+
 def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpace(), tolerance: float = TOLERANCE,
                    top: int = 5):
     """Rank buildable single springs within ``tolerance`` of ``target`` N/m (see module doc)."""
@@ -98,12 +106,8 @@ def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpac
     for i in shortlist:
         sheet = sheets[int(c["sheet"][i])]
         m = PhysicsModel(sheet=sheet, level=base.level, rig=base.rig, seam=base.seam)
-
-        def make(beta: float) -> ReboSpec:
-            return ReboSpec(n_sides=int(c["n_sides"][i]), n_layers=space.n_layers,
-                            layer_height=float(c["layer_height"][i]), cone_angle=round(float(beta), 2),
-                            base_side=float(c["base_side"][i]), tuck=float(c["tuck"][i]),
-                            thickness=sheet.thickness, glue_tab=min(6.0, 0.9 * float(c["base_side"][i])))
+        make = partial(_candidate_spec, int(c["n_sides"][i]), space.n_layers, float(c["layer_height"][i]),
+                       float(c["base_side"][i]), float(c["tuck"][i]), sheet.thickness)
         sg = surr[int(c["sheet"][i])]
         b_i = float(c["cone_angle"][i])
         args = (c["n_sides"][i], c["base_side"][i], c["layer_height"][i])

@@ -165,8 +165,6 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
                 ids = count + np.arange(pts.shape[0] * pts.shape[1]).reshape(pts.shape[:2])
                 # collapsed edges (tuck-0 fins): merge nodes that coincide with their left neighbour
                 flat = pts.reshape(-1, 3)
-                same = np.zeros(len(flat), dtype=bool)
-                ids_flat = ids.ravel().copy()
                 for j in (0, rows):
                     row = pts[j]
                     if np.linalg.norm(row[-1] - row[0]) < 1e-9:
@@ -249,7 +247,7 @@ def _segment_pairs(side_a: np.ndarray, side_b: np.ndarray, xyz: np.ndarray, cls:
 def _crease_pairs(spec: ReboSpec, grids, xyz, n_cols: int, seam: bool) -> dict:
     n, nl = spec.n_sides, spec.n_layers
     c = CLASSES.index
-    out = {k: [] for k in ("a", "b", "axis", "length", "cls")}
+    out: dict[str, list[np.ndarray]] = {k: [] for k in ("a", "b", "axis", "length", "cls")}
     for b in range(2 * nl):
         for s in range(1, n_cols):            # slot line s between columns s-1 and s
             cls = c("diagonal") if s % 2 == 1 else (c("tab_hinge") if s == 2 * n else c("fin_fold"))
@@ -277,8 +275,6 @@ def _crease_pairs(spec: ReboSpec, grids, xyz, n_cols: int, seam: bool) -> dict:
 
 def _vertex_nodes(folded: FoldedRebo, grids, xyz: np.ndarray) -> np.ndarray:
     """A node at each crease-pattern vertex (the corner of a face grid at its (row, slot))."""
-    spec = folded.spec
-    n = spec.n_sides
     table = _label_vertex(folded)
     out = np.full(len(folded.pattern.vertices_coords), -1)
     for (b, s), ids in grids.items():

@@ -76,9 +76,9 @@ def _solve_level(spec: ReboSpec, sheet_key: tuple, level: int, rig: Rig, seam: b
     system = System(mesh, sheet, rig)
     lin = linear_stiffness(system)
     energy = system.energy_split(lin.u_red)
-    return LevelSolve(level=level, element_size=mesh.row_height, stiffness=lin.stiffness, elements=mesh.n_elements, nodes=mesh.n_nodes,
-                      dofs=lin.dofs, energy=energy, twist_per_mm=lin.twist_per_mm,
-                      seconds=time.perf_counter() - t0, backend=lin.backend)
+    return LevelSolve(level=level, element_size=mesh.row_height, stiffness=lin.stiffness,
+                      elements=mesh.n_elements, nodes=mesh.n_nodes, dofs=lin.dofs, energy=energy,
+                      twist_per_mm=lin.twist_per_mm, seconds=time.perf_counter() - t0, backend=lin.backend)
 
 
 def richardson(k_coarse: float, k_fine: float, h_coarse: float, h_fine: float, order: float = 2.0) -> float:
@@ -216,9 +216,9 @@ class PhysicsDomain:
 class PhysicsModel:
     """The shell model as a ``StiffnessModel`` (N/m; see module doc)."""
 
-    sheet: Sheet | None = None
+    sheet: Sheet = field(default_factory=lambda: resolve_sheet(None))   # a preset name is resolved too
     level: int | str = FAST
-    rig: Rig = Rig()
+    rig: Rig = field(default_factory=Rig)
     seam: bool = True
 
     def __post_init__(self) -> None:
@@ -237,11 +237,11 @@ class PhysicsModel:
         return PhysicsDomain(self.sheet)
 
     def spec_from(self, params: Mapping[str, Any]) -> ReboSpec:
-        values = {k: float(params[k]) for k in _SPEC_KEYS if k in params}
+        values: dict[str, Any] = {k: float(params[k]) for k in _SPEC_KEYS if k in params}
         values.setdefault("thickness", self.sheet.thickness)
         for key in ("n_sides", "n_layers"):
             if key in values:
-                values[key] = int(round(values[key]))
+                values[key] = round(values[key])
         spec = ReboSpec(**{**values, "glue_tab": 1.0})
         glue = float(params.get("glue_tab", min(6.0, spec.geometry.glue_tab_limit)))
         return spec.replace(glue_tab=glue, theta_rule=params.get("theta_rule", "exact"))

@@ -127,7 +127,7 @@ def first_bifurcation(system: System, lin: LinearResult | None = None, modes: in
     """Linearised buckling under displacement control: the smallest stroke lambda at which
     K + lambda K_G(unit stroke) is singular with the plate held (pre-buckling state linear)."""
     lin = lin or linear_stiffness(system)
-    K, d, idx = _partition(system)
+    K, _, idx = _partition(system)
     KG = geometric_stiffness(system, lin.u_red)
     Kff = K[idx][:, idx].tocsc()
     Gff = KG[idx][:, idx].tocsc()
