@@ -62,6 +62,20 @@ class DesignKind(StrEnum):
     BOTH = "both"
 
 
+class ModelName(StrEnum):
+    """The stiffness model of ``rebo stiffness`` and ``rebo design``: the paper's fitted law or the shell model."""
+
+    LAW = "law"
+    PHYSICS = "physics"
+
+
+class Twist(StrEnum):
+    """The physics rig's top plate: twist held (the default) or free."""
+
+    HELD = "held"
+    FREE = "free"
+
+
 class TrajectoryKind(StrEnum):
     CIRCLE = "circle"
     WAYPOINTS = "waypoints"

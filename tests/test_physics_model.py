@@ -112,7 +112,7 @@ def test_compressed_state_moves_the_top_ring_and_refuses_large_strokes():
     assert xyz.shape == xyz0.shape
     rows = fold(spec).pattern.vertices_rows
     assert np.allclose(xyz[rows == 0], xyz0[rows == 0])
-    assert np.allclose(xyz[rows == 4][:, 2], xyz0[rows == 4][:, 2] + 0.2)
+    assert np.allclose(xyz[rows == 4][:, 2], xyz0[rows == 4][:, 2] - 0.2)      # compressed: the plate moves down
     with pytest.raises(SpecError, match=r"stroke.*small-rotation"):
         compressed_state(spec, 15.0, MODEL, level=2)
 

@@ -49,6 +49,8 @@ def in_flag_terms(exc: SpecError, command: Any) -> SpecError:
         for field, f in sorted(flags.items(), key=lambda kv: -len(kv[0])):
             feasible = re.sub(rf"(?<![\w.-]){re.escape(field)}(\s*=\s*|\s+)(?=[-\d\[(])", f"{f} ", feasible)
             feasible = re.sub(rf"(?<![\w.-]){re.escape(field)}(?=\s*(>=|<=|<|>|≤|≥))", f, feasible)
+            # a named choice: "level = fast" -> "--level fast"
+            feasible = re.sub(rf"(?<![\w.-]){re.escape(field)}\s*=\s*(?=[A-Za-z])", f"{f} ", feasible)
     return SpecError(shown, text, feasible)
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Optional
 
 import typer
 
@@ -54,27 +54,47 @@ def fold_command(
     solid: Annotated[bool, typer.Option("--solid/--no-solid", help="Also write the thickened, printable solid.")]
         = True,
     caps: Annotated[bool, typer.Option("--caps", help="Add end plates to the solids (bench tests).")] = False,
+    stroke: Annotated[Optional[float], typer.Option(
+        "--stroke", help="Write the spring compressed by MM (physics shell model) instead of its rest state.")]
+        = None,
+    sheet: Annotated[Optional[str], typer.Option("--sheet", help="With --stroke: a preset sheet or FILE.toml.")]
+        = None,
+    level: Annotated[Optional[str], typer.Option("--level", help="With --stroke: fast, converged or a mesh level.")]
+        = None,
     as_json: JsonOpt = False, allow_large: AllowLargeOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """Fold a design: rest-state meshes (STL/3MF/OBJ/PLY mm, GLB m +Y up), printable solids, FOLD with the
-    folded frame, PNG previews, a manifest, and its measurements."""
+    folded frame, PNG previews, a manifest, and its measurements.  --stroke MM: the compressed spring."""
     from .. import jobs
+    from ..errors import SpecError
     from ..formats.text import format_measurements
-    from ..jobs.inputs import choice_list
+    from ..jobs.inputs import choice_list, stiffness_model
 
     formats = choice_list(fmt, FoldFormat, "--format")
     out_folder(out)
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
+    model = None
+    if stroke is not None:
+        model = stiffness_model("physics", sheet=sheet, level=level)
+    elif sheet is not None or level is not None:
+        raise SpecError("--sheet" if sheet is not None else "--level", "sets the model of a compressed state",
+                        "--stroke 2")
     with progress(quiet) as report:
-        result = jobs.fold(chosen, part=part, formats=formats, solid=solid, caps=caps, preview=preview,
-                           stem=preset or "rebo", progress=report, allow_large=allow_large)
+        result = jobs.fold(chosen, part=part, formats=formats, solid=solid and stroke is None, caps=caps,
+                           preview=preview, stem=preset or "rebo", progress=report, allow_large=allow_large,
+                           stroke=stroke, model=model)
     warn(result)
     manifest = write_bundle(result, out, force)
     if as_json:
-        echo_json(result.report["measurements"])
+        echo_json(result.report["measurements"] if stroke is None else
+                  {"measurements": result.report["measurements"], "stroke": result.report["stroke"]})
         return
     print_files(result, out, manifest, "format", "part", "profile")
+    if stroke is not None:
+        s = result.report["stroke"]
+        typer.echo(f"compressed by {s['stroke_mm']:g} mm to {s['length_mm']:.1f} mm at {s['force_N']:.2f} N "
+                   f"({s['model']}, mesh level {s['level']}; {s['field']}, reaches {s['max_stroke_mm']:.2f} mm)")
     for m in result.report["measurements"].values():
         typer.echo(format_measurements(m))
 

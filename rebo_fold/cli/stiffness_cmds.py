@@ -7,9 +7,10 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..choices import DesignKind
+from ..choices import DesignKind, ModelName, Twist
 from . import app
 from .spec_options import (
+    AllowLargeOpt,
     BaseSideOpt,
     ConeAngleOpt,
     ForceOpt,
@@ -36,34 +37,70 @@ CalibrationOpt = Annotated[Optional[Path], typer.Option(
     dir_okay=False)]
 HookeanOpt = Annotated[Optional[float], typer.Option(
     "--hookean-fraction", help="Share of the stroke to solid that is Hookean [0.8].")]
+ModelOpt = Annotated[Optional[ModelName], typer.Option(
+    "--model", help="law (the paper's fitted law, the default) or physics (the shell model of the folded sheet).")]
+SheetOpt = Annotated[Optional[str], typer.Option(
+    "--sheet", help="Physics: a preset sheet (synthetic-paper-8mil, pet-film, card-300gsm, polyimide-film) "
+                    "or a FILE.toml [synthetic-paper-8mil].")]
+LevelOpt = Annotated[Optional[str], typer.Option(
+    "--level", help="Physics mesh: fast (extrapolated from levels 2 and 3), converged (level 6) or a whole "
+                    "level [fast].")]
+TwistOpt = Annotated[Optional[Twist], typer.Option("--twist", help="Physics rig: top plate twist held or free [held].")]
+CsvOpt = Annotated[Optional[Path], typer.Option("--csv", help="Write the force-stroke curve to FILE.csv.",
+                                               dir_okay=False)]
 
 
-def _model(calibration: Path | None):
-    from ..stiffness.calibration import load_calibration
-    from ..stiffness.model import PAPER_LAW
+def _model(calibration: Path | None, model: ModelName | None = None, sheet: str | None = None,
+           level: str | None = None, twist: Twist | None = None):
+    from ..jobs.inputs import stiffness_model
 
-    return load_calibration(calibration) if calibration else PAPER_LAW
+    return stiffness_model(model, sheet=sheet, level=level, twist=twist, calibration=calibration)
 
 
-def _check_plot(plot: Path | None, force: bool) -> None:
+def _check_plot(plot: Path | None, force: bool, flag: str = "--plot", suffix: str = ".png") -> None:
     from ..outputs import check_file
 
     if plot is not None:
-        check_file(plot, force, (".png",), "--plot")
+        check_file(plot, force, (suffix,), flag)
 
 
-def _write_plot(plot: Path, result, force: bool) -> None:
+def _write_plot(plot: Path, result, force: bool, role: str = "plot", suffix: str = ".png",
+                what: str = "force-stroke plot") -> None:
     from ..outputs import write_file
 
-    write_file(plot, result.file("plot").data, force, (".png",), "--plot")
-    typer.echo(f"{plot}  (force-stroke plot)", err=True)
+    write_file(plot, result.file(role).data, force, (suffix,), f"--{role}")
+    typer.echo(f"{plot}  ({what})", err=True)
 
 
 def _model_text(model) -> str:
     lo, hi = model.domain.beta_range
+    if hasattr(model, "calibration_text"):          # the physics model names its own sheet and mesh
+        return model.name
     law = model.describe().get("law", "") if hasattr(model, "describe") else ""
     r2 = getattr(model, "r_squared", None)
     return f"{model.name}: {law}" + (f" (R^2 {r2:.4f})" if r2 is not None else "") + f", beta {lo:g}-{hi:g} deg"
+
+
+def _physics_rows(report: dict) -> list[tuple[str, str]]:
+    """Discretisation, convergence, energy split, rig and sheet of each layer (the physics model's facts)."""
+    facts = report["physics"]
+    rows = [("calibration", facts["calibration"]["applies"])]
+    for part, d in facts["layers"].items():
+        pre = "" if part == "single" else f"{part} "
+        disc, conv, split = d["discretisation"], d["convergence"], d["energy_split"]
+        ks = " / ".join(f"{k:.1f}" for k in conv["stiffness_per_level_N_per_m"])
+        levels = "/".join(map(str, conv["levels"]))
+        rows += [(f"{pre}discretisation", f"{disc['method']}: {'/'.join(map(str, disc['elements']))} elements, "
+                                          f"{'/'.join(map(str, disc['dofs']))} DOFs ({disc['solver']})"),
+                 (f"{pre}convergence", f"K at level {levels}: {ks} N/m"
+                  + (f" -> {conv['stiffness_N_per_m']:.1f} N/m extrapolated" if len(conv["levels"]) > 1 else "")),
+                 (f"{pre}energy", ", ".join(f"{k} {100 * v:.0f} %" for k, v in split.items()))]
+        sheet = d["sheet"]
+        rows.append((f"{pre}sheet", f"{sheet['name']}: E {sheet['E_MPa']:.0f} MPa, nu {sheet['nu']:g}, "
+                                    f"t {sheet['thickness']:g} mm, crease width {sheet['crease_width']:.3g} mm, "
+                                    f"crease factor {sheet['crease_factor']:.3g}"))
+    rows.append(("rig", next(iter(facts["layers"].values()))["rig"]))
+    return rows
 
 
 @app.command()
@@ -72,27 +109,35 @@ def stiffness(
     sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
     cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
     theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
+    model: ModelOpt = None, sheet: SheetOpt = None, level: LevelOpt = None, twist: TwistOpt = None,
     calibration: CalibrationOpt = None, hookean_fraction: HookeanOpt = None,
     springs: Annotated[int, typer.Option("--springs", help="Springs in parallel on a robot (K_es = N K).")] = 1,
     stacked: Annotated[int, typer.Option("--stacked", help="Springs stacked end to end (1/K = sum 1/K_i).")] = 1,
-    as_json: JsonOpt = False, plot: PlotOpt = None, force: ForceOpt = False,
+    as_json: JsonOpt = False, plot: PlotOpt = None, csv: CsvOpt = None, force: ForceOpt = False,
+    allow_large: AllowLargeOpt = False,
 ) -> None:
-    """Predict the stiffness (N/m), usable stroke and stored energy of a design, with a force-stroke plot."""
+    """Predict the stiffness (N/m), usable stroke and stored energy of a design, with a force-stroke plot.
+    --model physics solves the folded sheet (any sides, size, sheet) and reports its discretisation."""
     from .. import jobs
     from ..formats.text import ascii_plot
     from ..pattern.double import design_parts
     from ..stiffness.curve import plies_per_half_layer
 
     _check_plot(plot, force)
+    _check_plot(csv, force, "--csv", ".csv")
     chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
-    result = jobs.stiffness(chosen, model=_model(calibration), springs=springs, stacked=stacked,
-                            hookean_fraction=hookean_fraction, plot=plot is not None)
+    result = jobs.stiffness(chosen, model=_model(calibration, model, sheet, level, twist), springs=springs,
+                            stacked=stacked, hookean_fraction=hookean_fraction, plot=plot is not None,
+                            csv=csv is not None, allow_large=allow_large)
     warn(result)
     report = dict(result.report)
     if plot is not None:
         _write_plot(plot, result, force)
         report["plot"] = str(plot)
+    if csv is not None:
+        _write_plot(csv, result, force, "csv", ".csv", "force-stroke curve")
+        report["csv"] = str(csv)
     if as_json:
         echo_json(report)
         return
@@ -104,6 +149,8 @@ def stiffness(
     if len(pred.layers) > 1:
         rows += [(f"  {name}", f"{k:.1f} N/m") for name, k in pred.layers]
         rows.append(("  nesting clearance", f"{chosen.clearance:.3f} mm (need {chosen.required_clearance:.3f})"))
+    if "physics" in report:
+        rows += _physics_rows(report)
     strain = report["stress_strain"]
     rows += [
         ("buckling margin", f"{pred.buckling_margin:.1f} deg below 45 deg"),
@@ -148,13 +195,15 @@ def design_cmd(
     grid_step: Annotated[float, typer.Option("--grid-step", help="Cone-angle grid, deg.")] = 1.0,
     top: Annotated[int, typer.Option("--top", help="Number of designs listed.")] = 8,
     pick: Annotated[int, typer.Option("--pick", help="Rank of the design written by --out / plotted.")] = 1,
+    model: ModelOpt = None, sheet: SheetOpt = None, level: LevelOpt = None,
     calibration: CalibrationOpt = None,
     as_json: JsonOpt = False, plot: PlotOpt = None,
     out: Annotated[Optional[Path], typer.Option("--out", help="Write the chosen design's patterns and a "
                                                 "manifest to this folder.", file_okay=False)] = None,
     force: ForceOpt = False,
 ) -> None:
-    """Find the single or concentric-pair springs that reach a target stiffness, ranked."""
+    """Find the single or concentric-pair springs that reach a target stiffness, ranked.
+    --model physics searches sides 4-12, side length, layer height, cone angle to 60 deg and the sheets."""
     from .. import jobs
     from ..outputs import check_result, write_result
 
@@ -163,7 +212,8 @@ def design_cmd(
     result = jobs.design(stiffness, kind=kind, max_cone_angle=max_cone_angle, max_diameter=max_diameter,
                          stroke=stroke, layers=layers, layer_height=layer_height, thickness=thickness,
                          theta_rule=theta_rule, tolerance_percent=tolerance, grid_step=grid_step, top=top,
-                         pick=pick, model=_model(calibration), plot=plot is not None, patterns=out is not None)
+                         pick=pick, model=_model(calibration, model, sheet, level), plot=plot is not None,
+                         patterns=out is not None, sheets=None if sheet is None else [sheet])
     if out is not None:
         check_result(result, out, force)           # refuse before anything is written (the plot included)
     if plot is not None:
@@ -187,17 +237,24 @@ def _betas(d) -> str:
 def _table(result, pick: int) -> str:
     from ..stiffness.design import FIT_ALLOWANCE
 
+    physics = result.model.startswith("physics")
+    geometry = f" {'sides':>5} {'a mm':>5} {'dz mm':>5} {'sheet':<20}" if physics else ""
     lines = [f"target {result.target:g} N/m, tolerance {result.tolerance * 100:g}%, model: {result.model}",
              f"{'rank':>4} {'kind':<6} {'beta_o':>7} {'beta_i':>7} {'K N/m':>8} {'error':>7} "
-             f"{'clear mm':>9} {'stroke mm':>9} {'energy J':>8} {'margin deg':>10} {'D mm':>6} {'flags':>5}"]
+             f"{'clear mm':>9} {'stroke mm':>9} {'energy J':>8} {'margin deg':>10} {'D mm':>6} {'flags':>5}"
+             + geometry]
     for i, d in enumerate(result.designs, 1):
         bi = f"{d.cone_angles[1]:7.2f}" if d.kind == "double" else f"{'-':>7}"
         clear = f"{d.clearance:9.3f}" if d.clearance is not None else f"{'-':>9}"
         mark = "*" if i == pick else " "
         error = d.error if abs(d.error) >= 5e-5 else 0.0      # no "-0.00%"
+        shape = ""
+        if physics:     # the physics designer varies the geometry and the sheet too (its first flag names it)
+            s = d.spec
+            shape = f" {s.n_sides:>5} {s.base_side:5g} {s.layer_height:5g} {d.flags[0].split()[1]:<20}"
         lines.append(f"{i:>3}{mark} {d.kind:<6} {d.cone_angles[0]:7.2f} {bi} {d.stiffness:8.1f} {error:+7.2%} "
                      f"{clear} {d.usable_stroke:9.1f} {d.stored_energy:8.3f} {d.buckling_margin:10.2f} "
-                     f"{d.outer_diameter:6.1f} {len(d.flags):>5}")
+                     f"{d.outer_diameter:6.1f} {len(d.flags):>5}" + shape)
     chosen = result.designs[pick - 1]
     lines.append("")
     lines.append(f"* chosen: rank {pick}, {chosen.kind} {_betas(chosen)} ({chosen.origin})")

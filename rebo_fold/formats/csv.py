@@ -52,3 +52,15 @@ def boundary_csv(edges: Sequence[Mapping[str, Any]], motor_angles: Sequence[np.n
         for row in np.column_stack([e["lengths"], e["points"], angles]):
             lines.append(f"{i},{e['moving']}," + ",".join(f"{v:.6f}" for v in row))
     return "\n".join(lines) + "\n"
+
+
+def force_stroke_csv(curve: Any, about: Mapping[str, str], points: int = 201) -> str:
+    """The force-stroke curve sampled to 2 % past solid: stroke, force, tangent stiffness, energy, region;
+    ``#`` lines first name the model, its calibration and discretisation (mm, N, N/m, J)."""
+    head = "".join(f"# {key}: {value}\n" for key, value in about.items())
+    x, f = curve.sample(points)
+    k = curve.tangent_stiffness(x)
+    e = curve.energy(x)
+    region = np.where(x <= curve.usable_stroke, "hookean", np.where(x <= curve.solid_stroke, "lock-up", "solid"))
+    rows = "".join(f"{a:.6f},{b:.6f},{c:.6f},{d:.9f},{r}\n" for a, b, c, d, r in zip(x, f, k, e, region))
+    return head + "stroke_mm,force_N,tangent_stiffness_N_per_m,energy_J,region\n" + rows

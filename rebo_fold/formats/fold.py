@@ -42,7 +42,7 @@ def _topology(pat: CreasePattern) -> dict[str, Any]:
     }
 
 
-def fold_dict(obj: Any) -> dict[str, Any]:
+def fold_dict(obj: Any, frame_title: str | None = None) -> dict[str, Any]:
     pat: CreasePattern = obj.pattern if hasattr(obj, "coords3d") else obj
     data: dict[str, Any] = {
         "file_spec": 1.1,
@@ -62,7 +62,7 @@ def fold_dict(obj: Any) -> dict[str, Any]:
     }
     if hasattr(obj, "coords3d"):
         data["file_frames"] = [{
-            "frame_title": "folded rest state",
+            "frame_title": frame_title or "folded rest state",
             "frame_classes": ["foldedForm"],
             "frame_attributes": ["3D"],
             "frame_parent": 0,
@@ -74,6 +74,7 @@ def fold_dict(obj: Any) -> dict[str, Any]:
     return data
 
 
-def render_fold(obj: Any, **_: Any) -> bytes:
-    """FOLD JSON bytes of a crease pattern or a folded REBO."""
-    return (json.dumps(fold_dict(obj), separators=(",", ":"), allow_nan=False) + "\n").encode()
+def render_fold(obj: Any, frame_title: str | None = None, **_: Any) -> bytes:
+    """FOLD JSON bytes of a crease pattern or a folded REBO (``frame_title`` names its 3D frame, e.g. a
+    compressed state)."""
+    return (json.dumps(fold_dict(obj, frame_title), separators=(",", ":"), allow_nan=False) + "\n").encode()

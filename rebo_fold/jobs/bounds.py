@@ -53,6 +53,23 @@ TRAJECTORY_SAMPLES = Bound("trajectory samples (duration x rate)", 200000, "abou
                            "rate", "use a lower --rate, --cycles or --period")
 
 
+# the physics shell model: DOFs of every mesh a request solves (levels x layers of the design); the
+# 8-layer specimen at level 6 is 160,000 DOFs
+PHYSICS_DOFS = Bound("shell-model DOFs (mesh nodes x 6, summed over the levels and layers solved)", 400000,
+                     "about 30 s", "level", "use a lower --level, fewer --layers or --sides")
+
+
+def physics_dofs(design, model) -> int:
+    """DOFs the physics model solves for ``design`` (0 for another model), estimated from the mesh layout."""
+    levels = getattr(model, "solve_levels", None)
+    if levels is None:
+        return 0
+    from ..stiffness.physics.mesh import estimate_nodes
+
+    specs = design.parts().values() if hasattr(design, "parts") else [design]
+    return sum(6 * estimate_nodes(s, level, seam=model.seam) for s in specs for level in levels())
+
+
 def cells(design) -> int:
     """Grid cells of every layer of a design (``n_sides x n_layers`` each)."""
     specs = design.parts().values() if hasattr(design, "parts") else [design]

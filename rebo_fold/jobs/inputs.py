@@ -112,3 +112,55 @@ def spec_warnings(design: Design, part: str = "both") -> tuple[str, ...]:
     from ..pattern.double import design_parts
 
     return tuple(f"{name}: {w}" for name, spec in design_parts(design, part).items() for w in spec.warnings())
+
+
+def choice(value: Any, kind: type[C], name: str) -> C:
+    """One member of ``kind`` from itself or its text; SpecError naming ``name`` otherwise."""
+    try:
+        return kind(str(value).strip().lower())
+    except ValueError:
+        known = ", ".join(m.value for m in kind)
+        raise SpecError(name, f"= {value!r} is not one of {known}", f"{name} = {next(iter(kind)).value}") from None
+
+
+def physics_level(level: Any) -> int | str:
+    """``fast``, ``converged`` or a whole mesh level 1-40 (the physics model's discretisation)."""
+    from ..stiffness.physics.mesh import MAX_LEVEL, MIN_LEVEL
+    from ..stiffness.physics.model import CONVERGED, FAST
+
+    if level is None:
+        return FAST
+    text = str(level).strip().lower()
+    if text in (FAST, CONVERGED):
+        return text
+    if not isinstance(level, bool) and text.isdigit() and MIN_LEVEL <= int(text) <= MAX_LEVEL:
+        return int(text)
+    raise SpecError("level", f"= {level!r} must be fast, converged or a whole number in "
+                    f"[{MIN_LEVEL}, {MAX_LEVEL}]", "level = fast")
+
+
+def stiffness_model(model: Any = None, *, sheet: Any = None, level: Any = None, twist: Any = None,
+                    calibration: Path | None = None) -> Any:
+    """The StiffnessModel a command names: ``law`` (the paper's fitted law, or a user calibration of it)
+    or ``physics`` (the shell model on a preset or TOML sheet, at a level, with the twist held or free).
+    Options of the other model are refused, naming them."""
+    from ..choices import ModelName, Twist
+
+    name = ModelName.LAW if model is None else choice(model, ModelName, "model")
+    if name is ModelName.LAW:
+        for field, value in (("sheet", sheet), ("level", level), ("twist", twist)):
+            if value is not None:
+                raise SpecError(field, "applies to the physics model only", "model = physics")
+        from ..stiffness.calibration import load_calibration
+        from ..stiffness.model import PAPER_LAW
+
+        return load_calibration(calibration) if calibration is not None else PAPER_LAW
+    if calibration is not None:
+        raise SpecError("calibration", "fits the law to measured points; the physics model takes a sheet",
+                        "sheet = FILE.toml")
+    from ..stiffness.physics.assemble import Rig
+    from ..stiffness.physics.model import PhysicsModel
+    from ..stiffness.physics.sheet import resolve_sheet
+
+    rig = Rig(twist=choice(twist, Twist, "twist").value) if twist is not None else Rig()
+    return PhysicsModel(sheet=resolve_sheet(sheet), level=physics_level(level), rig=rig)

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from ..choices import DesignKind
+from ..errors import SpecError
 from ..outputs import JobResult, OutputSet
 from ..units import STIFFNESS_UNITS
 from ..validate import number, whole
+from . import bounds
 from .inputs import Design, spec_warnings
 
 MAX_COUNT = 1000        # springs in parallel or in series: beyond this it is not a robot
@@ -37,11 +40,30 @@ class StiffnessValues:
     springs: int
 
 
+def _about(model: Any, pred: Any) -> dict[str, str]:
+    """What every output of the stiffness job says of its source: model, calibration, discretisation."""
+    about = {"model": model.name}
+    if hasattr(model, "calibration_text"):
+        about["calibration"] = model.calibration_text()
+        about["discretisation"] = "; ".join(n.split(": ", 1)[-1] for n in pred.notes if "discretisation:" in n)
+        about["rig"] = model.rig.describe()
+    else:
+        about["calibration"] = getattr(model, "source", "")
+        about["discretisation"] = "none (a fitted law)"
+    about["units"] = "stroke mm, force N, stiffness N/m, energy J"
+    return about
+
+
 def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: int = 1,
-              hookean_fraction: float | None = None, plot: bool = False) -> JobResult[StiffnessValues]:
+              hookean_fraction: float | None = None, plot: bool = False, csv: bool = False,
+              allow_large: bool = False) -> JobResult[StiffnessValues]:
     """Predicted stiffness (N/m), usable stroke, stored energy and stress-strain of a design.
 
-    With ``plot`` the force-stroke PNG is a single file (role ``plot``).
+    With ``plot`` the force-stroke PNG is a single file (role ``plot``), with ``csv`` the sampled
+    force-stroke curve (role ``csv``).  A model with extra facts (the physics model: discretisation,
+    convergence, energy split, rig, sheet, calibration) adds them under ``physics``; its own
+    force-stroke curve is the one reported, plotted and written.  The physics solve is bounded
+    (``bounds.PHYSICS_DOFS``) before any work; ``allow_large`` lifts the bound.
     """
     from ..pattern.double import DoubleSpec
     from ..stiffness.combine import robot_stiffness, series
@@ -53,9 +75,13 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     if hookean_fraction is not None:
         hookean_fraction = number(hookean_fraction, "hookean_fraction", 0.05, 0.99, example=0.8)
     model = _model_or_law(model)
+    bounds.PHYSICS_DOFS.check(bounds.physics_dofs(design, model), allow_large)
     pred = predict(design, model)
-    curve = force_stroke(design, model, stiffness=pred.stiffness,
-                         hookean_fraction=HOOKEAN_FRACTION if hookean_fraction is None else hookean_fraction)
+    fraction = HOOKEAN_FRACTION if hookean_fraction is None else hookean_fraction
+    if hasattr(model, "force_stroke"):          # a model with its own curve (the physics model)
+        curve = model.force_stroke(design, hookean_fraction=fraction)
+    else:
+        curve = force_stroke(design, model, stiffness=pred.stiffness, hookean_fraction=fraction)
     stress = stress_strain(design, pred.stiffness)
     k_stack = series(*([pred.stiffness] * stacked))
     k_es = robot_stiffness(k_stack, springs)
@@ -68,16 +94,50 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
         "combination": {"stacked_in_series": stacked, "springs_in_parallel": springs,
                         "stack_stiffness_N_per_m": k_stack, "effective_stiffness_N_per_m": k_es},
     }
+    about = _about(model, pred)
+    report["source"] = about
+    if hasattr(model, "facts"):
+        report["physics"] = model.facts(design)
     out = OutputSet("stiffness")
     if plot:
         from ..formats.stiffness_plot import plot_png
 
         label = "double" if isinstance(design, DoubleSpec) else "single"
-        out.add("force_stroke.png", plot_png([(label, curve)], title=f"{model.name}: {pred.stiffness:.0f} N/m"),
-                role="plot", bundle=False, format="png")
+        title = f"{model.name}: {pred.stiffness:.0f} N/m\n{about['discretisation']}"
+        out.add("force_stroke.png", plot_png([(label, curve)], title=title),
+                role="plot", bundle=False, format="png", model=model.name)
+    if csv:
+        from ..formats.csv import force_stroke_csv
+
+        out.add("force_stroke.csv", force_stroke_csv(curve, about).encode(), role="csv", bundle=False,
+                format="csv", units="mm, N, N/m, J", model=model.name)
     warnings = tuple(f"flagged: {f}" for f in pred.flags) + spec_warnings(design)
     values = StiffnessValues(design, model, pred, curve, stress, k_stack, k_es, stacked, springs)
     return out.result(report, values, warnings)
+
+
+def _design_itself(model: Any, target: float, kind: DesignKind, max_cone_angle: float | None,
+                   max_diameter: float | None, stroke: float | None, layers: int | None, layer_height: float | None,
+                   thickness: float | None, sheets: Sequence[Any] | None, tolerance: float, top: int) -> Any:
+    """The physics model's own search (``stiffness.physics.designer``): single layers of any sides and sheet."""
+    import dataclasses
+
+    from ..stiffness.design import DesignLimits
+    from ..stiffness.physics.designer import DesignSpace
+    from ..stiffness.physics.sheet import resolve_sheet
+
+    if kind is DesignKind.DOUBLE:
+        raise SpecError("kind", "= double: the physics designer proposes single layers (any sides, size and "
+                        "sheet reach further than a pair)", "kind = single")
+    space = DesignSpace()
+    if max_cone_angle is not None:
+        space = dataclasses.replace(space, cone_angle=(min(space.cone_angle[0], max_cone_angle), max_cone_angle))
+    if sheets is not None:
+        space = dataclasses.replace(space, sheets=tuple(resolve_sheet(s) for s in sheets))
+    if stroke is not None:
+        space = dataclasses.replace(space, min_stroke=stroke)
+    limits = DesignLimits(max_diameter=max_diameter, thickness=thickness, n_layers=layers, layer_height=layer_height)
+    return model.design_for(target, limits=limits, tolerance=tolerance, top=top, space=space)
 
 
 def _betas(d: Any) -> str:
@@ -91,11 +151,15 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
            max_diameter: float | None = None, stroke: float | None = None, layers: int | None = None,
            layer_height: float | None = None, thickness: float | None = None, theta_rule: str | None = None,
            tolerance_percent: float = 2.0, grid_step: float = 1.0, top: int = 8, pick: int = 1,
-           model: Any = None, plot: bool = False, patterns: bool = False) -> JobResult[Any]:
+           model: Any = None, plot: bool = False, patterns: bool = False,
+           sheets: Sequence[Any] | None = None) -> JobResult[Any]:
     """The single and concentric-pair springs that reach ``target`` N/m, ranked.
 
     ``patterns`` adds the crease patterns of the design of rank ``pick`` (the bundle);
     ``plot`` the force-stroke curves of the top three and the pick (a single file, role ``plot``).
+    A model that designs itself (the physics model) searches its own space -- sides, side length,
+    layer height, cone angle up to ``max_cone_angle`` (default 60 deg, limit points checked above
+    45) and ``sheets`` (default: every preset) -- for single layers.
     """
     from ..stiffness.curve import force_stroke
     from ..stiffness.design import DesignLimits
@@ -119,11 +183,18 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
     if layers is not None:
         whole(layers, "layers", 1, 1000, example=8)
     model = _model_or_law(model)
-    limits = DesignLimits(max_cone_angle=max_cone_angle if max_cone_angle is not None else model.domain.beta_range[1],
-                          max_diameter=max_diameter, min_stroke=stroke, thickness=thickness, n_layers=layers,
-                          layer_height=layer_height, theta_rule=theta_rule or "exact", kinds=KINDS[DesignKind(kind)])
-    result = find_designs(target, model=model, limits=limits, tolerance=tolerance_percent / 100.0,
-                          grid_step=grid_step, top=top)
+    if hasattr(model, "design_for"):
+        result = _design_itself(model, target, DesignKind(kind), max_cone_angle, max_diameter, stroke, layers,
+                                layer_height, thickness, sheets, tolerance_percent / 100.0, top)
+    else:
+        if sheets is not None:
+            raise SpecError("sheet", "applies to the physics model only", "model = physics")
+        limits = DesignLimits(max_cone_angle=max_cone_angle if max_cone_angle is not None
+                              else model.domain.beta_range[1], max_diameter=max_diameter, min_stroke=stroke,
+                              thickness=thickness, n_layers=layers, layer_height=layer_height,
+                              theta_rule=theta_rule or "exact", kinds=KINDS[DesignKind(kind)])
+        result = find_designs(target, model=model, limits=limits, tolerance=tolerance_percent / 100.0,
+                              grid_step=grid_step, top=top)
     chosen = pick_design(result, pick)
     out = OutputSet("design")
     if plot:

@@ -26,6 +26,9 @@ class ModelEntry:
 MODELS: tuple[ModelEntry, ...] = (
     ModelEntry("paper", "the paper's fitted linear law in the cone angle (its single-layer specimens)",
                "rebo_fold.stiffness.model:PAPER_LAW"),
+    ModelEntry("physics", "the shell model of the folded sheet (any sides, size, layer height, cone angle and "
+               "sheet; calibrated crease constants, converged mesh estimate)",
+               "rebo_fold.stiffness.physics.model:DEFAULT_MODEL"),
 )
 
 DEFAULT_MODEL = "paper"

@@ -40,11 +40,12 @@ class DesignSpace:
     n_sides: tuple[int, ...] = tuple(range(4, 13))
     base_sides: tuple[float, ...] = (15.0, 20.0, 25.0, 30.0)
     layer_heights: tuple[float, ...] = (8.0, 10.0, 12.0)
-    sheets: tuple[str, ...] = PRESETS
+    sheets: tuple[str | Sheet, ...] = PRESETS
     cone_angle: tuple[float, float] = (15.0, 60.0)
     n_layers: int = 8
     tuck_ratio: float = 0.3
     max_diameter: float | None = None
+    min_stroke: float | None = None           # usable (Hookean) stroke needed, mm
     confirm: int = 4
 
 
@@ -122,6 +123,8 @@ def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpac
         curve = physics_force_stroke(spec, m, bifurcation=spec.cone_angle > BUCKLING_WARN_DEG)
         if curve.bifurcation_stroke < curve.solid_stroke:
             continue              # a limit point inside the stroke: not a spring to build
+        if space.min_stroke is not None and curve.usable_stroke < space.min_stroke:
+            continue
         flags = (f"sheet {sheet.name} ({sheet.thickness:g} mm)",) + r.flags
         answers.append(Design(spec=spec, kind="single", cone_angles=(spec.cone_angle,), stiffness=r.stiffness,
                               target=float(target), usable_stroke=curve.usable_stroke,

@@ -96,17 +96,18 @@ def _label_vertex(folded: FoldedRebo) -> dict[tuple[int, int], int]:
     return table
 
 
-def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMesh:
-    """The shell mesh of one layer; ``seam=False`` joins the last fin straight to panel 0
-    (no glue tab), which keeps the exact n-fold symmetry of the spec."""
+def check_level(level: object) -> int:
     if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not MIN_LEVEL <= level <= MAX_LEVEL:
         raise SpecError("level", f"= {level!r} must be a whole number in [{MIN_LEVEL}, {MAX_LEVEL}]", "level = 6")
-    level = int(level)
-    folded = fold_layer(spec)
+    return int(level)
+
+
+def _grid_layout(spec: ReboSpec, level: int, seam: bool):
+    """Label positions P (rows, slots, 3), element rows per slant edge, element size h and the column
+    breakpoints of every slot column (fractions along its bottom and top edges) -- the grid's shape."""
     n, nl = spec.n_sides, spec.n_layers
     n_rows = 2 * nl + 1
     geo = spec.geometry
-
     # 3D position of every (row, slot) label, merged slots included
     rows_g, slots_g = np.meshgrid(np.arange(n_rows), np.arange(2 * n + 2), indexing="ij")
     P = rest_state(spec, rows_g.ravel(), slots_g.ravel()).reshape(n_rows, 2 * n + 2, 3)
@@ -118,6 +119,7 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
     n_cols = 2 * n + 1 if seam else 2 * n
     # column breakpoints (fractions along the bottom and top edges) per slot column
     fractions: list[tuple[np.ndarray, np.ndarray]] = []
+    tab_cols = 0
     for s in range(n_cols):
         w0 = np.linalg.norm(P[0, s + 1] - P[0, s])
         w1 = np.linalg.norm(P[1, s + 1] - P[1, s])
@@ -136,6 +138,25 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
             p = max(1, math.ceil(max(w0, w1) / h - 1e-9))
             f = np.linspace(0, 1, p + 1)
             fractions.append((f, f))
+    return P, rows, h, fractions, tab_cols
+
+
+def estimate_nodes(spec: ReboSpec, level: int, *, seam: bool = True) -> int:
+    """Mesh nodes of one layer at ``level`` without building it (an upper bound: collapsed tuck-0 rows
+    are counted unmerged); what the work bounds count."""
+    _, rows, _, fractions, _ = _grid_layout(spec, check_level(level), seam)
+    own = [len(f0) for s, (f0, _) in enumerate(fractions) if not (seam and s == 2 * spec.n_sides)]
+    return 2 * spec.n_layers * (rows + 1) * sum(own)
+
+
+def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMesh:
+    """The shell mesh of one layer; ``seam=False`` joins the last fin straight to panel 0
+    (no glue tab), which keeps the exact n-fold symmetry of the spec."""
+    level = check_level(level)
+    folded = fold_layer(spec)
+    n, nl = spec.n_sides, spec.n_layers
+    P, rows, h, fractions, tab_cols = _grid_layout(spec, level, seam)
+    n_cols = 2 * n + 1 if seam else 2 * n
 
     kind_of = {}
     for s in range(n_cols):

@@ -31,7 +31,7 @@ from ...errors import SpecError
 from ...pattern.spec import BUCKLING_WARN_DEG, LIMITS, ReboSpec
 from ..model import IN_DOMAIN, REFUSED, Band
 from .assemble import Rig, System
-from .mesh import build_mesh
+from .mesh import build_mesh, estimate_nodes
 from .sheet import Sheet, resolve_sheet
 from .solve import linear_stiffness
 
@@ -70,9 +70,10 @@ def _solve_level(spec: ReboSpec, sheet_key: tuple, level: int, rig: Rig, seam: b
     E, nu, t, w, f = sheet_key
     sheet = Sheet(E_MPa=E, nu=nu, thickness=t, crease_width=w, crease_factor=f)
     t0 = time.perf_counter()
+    dofs = 6 * estimate_nodes(spec, level, seam=seam)
+    if dofs > MAX_DOFS:
+        raise SpecError("level", f"= {level} gives {dofs} DOFs, above {MAX_DOFS}", "a lower level")
     mesh = build_mesh(spec, level, seam=seam)
-    if 6 * mesh.n_nodes > MAX_DOFS:
-        raise SpecError("level", f"= {level} gives {6 * mesh.n_nodes} DOFs, above {MAX_DOFS}", "a lower level")
     system = System(mesh, sheet, rig)
     lin = linear_stiffness(system)
     energy = system.energy_split(lin.u_red)
@@ -130,9 +131,20 @@ class PhysicsResult:
         return (f"{self.method}: {'/'.join(map(str, d['elements']))} elements, "
                 f"{'/'.join(map(str, d['dofs']))} DOFs")
 
+    def convergence(self) -> dict[str, Any]:
+        """K per level and, with two levels, the change between them and the extrapolated K (N/m)."""
+        ks = [lv.stiffness for lv in self.levels]
+        out: dict[str, Any] = {"method": self.method, "levels": [lv.level for lv in self.levels],
+                               "stiffness_per_level_N_per_m": ks, "stiffness_N_per_m": self.stiffness}
+        if len(ks) > 1:
+            out["change_between_levels"] = ks[-1] / ks[-2] - 1.0
+            out["extrapolation_vs_finest"] = self.stiffness / ks[-1] - 1.0
+        return out
+
     def to_dict(self) -> dict[str, Any]:
         return {"stiffness_N_per_m": self.stiffness, "discretisation": self.discretisation(),
-                "energy_split": self.energy_split, "energy_detail_N_mm": self.finest.energy,
+                "convergence": self.convergence(), "energy_split": self.energy_split,
+                "energy_detail_N_mm": self.finest.energy,
                 "rig": self.rig.describe(), "twist_rad_per_mm": self.finest.twist_per_mm,
                 "sheet": self.sheet.to_dict(), "seam": self.seam, "flags": list(self.flags),
                 "spec": self.spec.to_dict(), "seconds": self.seconds}
@@ -226,11 +238,68 @@ class PhysicsModel:
 
     @property
     def name(self) -> str:
+        return f"physics shell model ({self.sheet.name}, {self.calibration_text()}, {self.level_text()})"
+
+    def solve_levels(self) -> tuple[int, ...]:
+        """The mesh levels one solve of this model runs."""
+        if self.level == FAST:
+            return FAST_LEVELS
+        return (CONVERGED_LEVEL,) if self.level == CONVERGED else (int(self.level),)
+
+    def level_text(self) -> str:
+        if self.level == FAST:
+            return f"fast = richardson{FAST_LEVELS}"
+        if self.level == CONVERGED:
+            return f"converged = level {CONVERGED_LEVEL}"
+        return f"level {self.level}"
+
+    def calibration_text(self) -> str:
+        """Which calibration the sheet's crease constants come from (every output names it)."""
         from .calibration import load_fit
 
         fit = load_fit()
-        cal = f", calibration v{fit.version}" if self.sheet.name == fit.sheet.name else ""
-        return f"physics shell model ({self.sheet.name}{cal}, {self.level})"
+        paper = fit.sheet
+        if self.sheet.key() == paper.key():
+            return f"calibration v{fit.version}"
+        per_t = paper.crease_width / paper.thickness
+        if (abs(self.sheet.crease_factor - paper.crease_factor) < 1e-12
+                and abs(self.sheet.crease_width / self.sheet.thickness - per_t) < 1e-9):
+            return f"crease constants of calibration v{fit.version}"
+        return "user crease constants, uncalibrated"
+
+    def describe(self) -> dict[str, Any]:
+        """What the model is, for menus and reports (the server lists it; JSON-ready)."""
+        from .calibration import load_fit
+
+        fit = load_fit()
+        return {"name": self.name, "kind": "physics",
+                "formulation": "flat shell triangles (DKT bending + GT9 membrane) on the exact folded rest state, "
+                               "finite-width crease line springs, rigid-plate rig; small strain",
+                "discretisation": self.level_text(), "rig": self.rig.describe(), "sheet": self.sheet.to_dict(),
+                "calibration": {"version": fit.version, "applies": self.calibration_text(),
+                                "fitted": fit.constants, "rms_N_per_m": fit.rms},
+                "beta_range_deg": list(self.domain.beta_range), "material": self.sheet.name,
+                "reference": "OpenSees ShellDKGT and ASDShellT3 on the same mesh (docs/physics.md)"}
+
+    def facts(self, design: Any) -> dict[str, Any]:
+        """The physics of each layer of ``design`` (solved, cached): K, discretisation, convergence,
+        energy split, rig, sheet, flags; and the model's calibration.  What ``jobs.stiffness`` reports."""
+        from ...pattern.double import DoubleSpec
+
+        parts = design.parts() if isinstance(design, DoubleSpec) else {"single": design}
+        layers = {}
+        for part, spec in parts.items():
+            d = self.solve(spec).to_dict()
+            d.pop("spec")
+            layers[part] = d
+        return {"model": self.name, "calibration": self.describe()["calibration"],
+                "discretisation": self.level_text(), "layers": layers}
+
+    def force_stroke(self, design: Any, **options: Any) -> Any:
+        """The force-stroke curve of this model (``stroke.physics_force_stroke``)."""
+        from .stroke import physics_force_stroke
+
+        return physics_force_stroke(design, self, **options)
 
     @property
     def domain(self) -> PhysicsDomain:
@@ -297,3 +366,7 @@ class PhysicsModel:
                 changes["sheets"] = keep
             space = dataclasses.replace(space, **changes)
         return design_physics(target, model=self, space=space, tolerance=tolerance, top=top)
+
+
+# the registered model (stiffness.registry): the paper's calibrated sheet, fast level, the test rig
+DEFAULT_MODEL = PhysicsModel()

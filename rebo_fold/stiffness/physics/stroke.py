@@ -104,7 +104,8 @@ class CompressedState:
 
 def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel | None = None,
                      level: int = 3) -> CompressedState:
-    """The spring compressed by ``stroke_mm`` on the fold3d mesh (for exporters: mesh and FOLD frames)."""
+    """The spring compressed by ``stroke_mm`` on the fold3d mesh (for exporters: mesh and FOLD frames).
+    A stroke past the linear field's small-rotation range is refused with that range (``max_stroke``)."""
     if isinstance(stroke_mm, bool) or not isinstance(stroke_mm, (int, float)) or not math.isfinite(stroke_mm) \
             or stroke_mm < 0:
         raise SpecError("stroke", f"= {stroke_mm!r} must be a number of mm >= 0", "stroke = 2")
@@ -117,7 +118,8 @@ def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: Phy
         u = (system.T @ lin.u_red).reshape(-1, 6)
         rot = float(np.abs(u[:, 3:]).max())
         limit = min(limit, LINEAR_ROTATION_LIMIT / rot if rot > 0 else math.inf)
-        coords[name] = mesh.xyz[mesh.vertex_node] + stroke_mm * u[mesh.vertex_node, :3]
+        # u is the field of a unit extension (the plate moved +z): compression is its negative
+        coords[name] = mesh.xyz[mesh.vertex_node] - stroke_mm * u[mesh.vertex_node, :3]
         force += lin.stiffness * 1e-3 * stroke_mm
     if stroke_mm > limit:
         raise SpecError("stroke", f"= {stroke_mm:g} mm is past the small-rotation range of the linear model "
