@@ -62,9 +62,21 @@ def main() -> None:
         return layer_stiffness(spec, sheet, level=level)
 
     t, r = timed(lambda: fresh("fast"), repeat=2)
-    rows.append((f"K, 8-layer hexagon, fast = {r.method}: {r.stiffness:.1f} N/m", t, 2.0, r.describe()))
+    rows.append((f"K, 8-layer hexagon, fast = {r.method}, condensed: {r.stiffness:.1f} N/m", t, 2.0, r.describe()))
     t, r6 = timed(lambda: fresh(CONVERGED_LEVEL), repeat=1)
-    rows.append((f"K, 8-layer hexagon, level {CONVERGED_LEVEL}: {r6.stiffness:.1f} N/m", t, 2.0, r6.describe()))
+    rows.append((f"K, 8-layer hexagon, level {CONVERGED_LEVEL}, condensed: {r6.stiffness:.1f} N/m", t, 2.0,
+                 r6.describe()))
+
+    def direct(level):
+        system = System(build_mesh(spec, level), sheet)
+        lin = linear_stiffness(system)
+        system.energy_split(lin.u_red)
+        return lin
+
+    for level in (3, CONVERGED_LEVEL):
+        t, lin = timed(lambda level=level: direct(level), repeat=1)
+        rows.append((f"K, level {level}, direct sparse solve of the whole mesh: {lin.stiffness:.1f} N/m", t, None,
+                     "the same K to round-off"))
     model_mod._solve_level.cache_clear()
     t, c = timed(lambda: physics_force_stroke(spec, PhysicsModel(sheet=sheet)), repeat=1)
     rows.append(("force-stroke curve (physics slope + stack model)", t, 20.0, f"usable {c.usable_stroke:.1f} mm"))
@@ -93,18 +105,22 @@ def main() -> None:
     t, res = timed(lambda: design(3000.0, model=PhysicsModel(sheet=sheet)), repeat=1)
     rows.append((f"design(3000 N/m, physics), cold caches: {len(res.designs)} designs", t, None,
                  f"best {res.best.spec.n_sides} sides, {res.best.stiffness:.0f} N/m"))
+    from rebo_fold.stiffness.physics.condense import condensed_stiffness
+
     for n_layers in (2, 4, 8, 16):
         sp_ = spec.replace(n_layers=n_layers)
         s = steps(sp_, 3, sheet)
         total = sum(s[k] for k in ("mesh", "springs+rig", "assembly", "factorisation", "back-substitution"))
-        rows.append((f"growth: {n_layers:2d} layers, level 3 ({s['nodes']} nodes)", total, None,
-                     f"{1e6 * total / s['nodes']:.0f} us/node"))
+        t, _ = timed(lambda sp_=sp_: condensed_stiffness(sp_, 3, sheet), repeat=1)
+        rows.append((f"growth: {n_layers:2d} layers, level 3 ({s['nodes']} nodes): direct / condensed", total, None,
+                     f"{1e6 * total / s['nodes']:.0f} / {1e6 * t / s['nodes']:.0f} us/node (condensed {t:.2f} s)"))
     for n_sides in (4, 6, 8, 12):
         sp_ = spec.replace(n_sides=n_sides, cone_angle=45.0)
         s = steps(sp_, 3, sheet)
         total = sum(s[k] for k in ("mesh", "springs+rig", "assembly", "factorisation", "back-substitution"))
-        rows.append((f"growth: {n_sides:2d} sides, level 3 ({s['nodes']} nodes)", total, None,
-                     f"{1e6 * total / s['nodes']:.0f} us/node"))
+        t, _ = timed(lambda sp_=sp_: condensed_stiffness(sp_, 3, sheet), repeat=1)
+        rows.append((f"growth: {n_sides:2d} sides, level 3 ({s['nodes']} nodes): direct / condensed", total, None,
+                     f"{1e6 * total / s['nodes']:.0f} / {1e6 * t / s['nodes']:.0f} us/node (condensed {t:.2f} s)"))
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark':<{width}}  {'seconds':>8}  {'goal':>6}  note")
     for name, t, goal, note in rows:

@@ -175,10 +175,14 @@ class System:
     def energy_split(self, u_red: np.ndarray) -> dict[str, float]:
         """Strain energy (N mm) by mechanism: membrane (stretching), bending, creases (and the creases by
         mode: fold, opening along chord and bisector, shear along the axis, twist); and by ply kind."""
+        return self.energy_of((self.T @ u_red).reshape(-1, 6))
+
+    def energy_of(self, u: np.ndarray, pairs: np.ndarray | None = None, elements: bool = True) -> dict[str, float]:
+        """``energy_split`` of a nodal field ``u`` (N, 6); ``pairs`` (a mask) and ``elements`` pick the parts
+        counted (a condensed solve adds its layers and the springs that link them)."""
         m = self.mesh
         R, Km, Kb = self.element_data
-        u = (self.T @ u_red).reshape(-1, 6)
-        ul = el.to_local(R, u[m.tri])
+        ul = el.to_local(R, u[m.tri]) * (1.0 if elements else 0.0)
         um, ub = ul[:, el.MEMBRANE_DOFS], ul[:, el.BENDING_DOFS]
         em = 0.5 * np.einsum("ei,eij,ej->e", um, Km, um)
         eb = 0.5 * np.einsum("ei,eij,ej->e", ub, Kb, ub)
@@ -188,6 +192,8 @@ class System:
         dr = np.einsum("pij,pj->pi", F, u[self.pb, 3:] - u[self.pa, 3:])
         et = 0.5 * self.k_trans * self.length[:, None] * dt ** 2
         er = 0.5 * self.k_rot * self.length[:, None] * dr ** 2
+        if pairs is not None:
+            et, er = et * pairs[:, None], er * pairs[:, None]
         ec = et.sum(axis=1) + er.sum(axis=1)
         out = {"stretching": float(em.sum()), "bending": float(eb.sum()), "creases": float(ec.sum()),
                "crease_fold": float(er[:, 0].sum()), "crease_opening": float(et[:, 1:].sum()),

@@ -102,7 +102,7 @@ def check_level(level: object) -> int:
     return int(level)
 
 
-def _grid_layout(spec: ReboSpec, level: int, seam: bool):
+def grid_layout(spec: ReboSpec, level: int, seam: bool):
     """Label positions P (rows, slots, 3), element rows per slant edge, element size h and the column
     breakpoints of every slot column (fractions along its bottom and top edges) -- the grid's shape."""
     n, nl = spec.n_sides, spec.n_layers
@@ -144,7 +144,7 @@ def _grid_layout(spec: ReboSpec, level: int, seam: bool):
 def estimate_nodes(spec: ReboSpec, level: int, *, seam: bool = True) -> int:
     """Mesh nodes of one layer at ``level`` without building it (an upper bound: collapsed tuck-0 rows
     are counted unmerged); what the work bounds count."""
-    _, rows, _, fractions, _ = _grid_layout(spec, check_level(level), seam)
+    _, rows, _, fractions, _ = grid_layout(spec, check_level(level), seam)
     own = [len(f0) for s, (f0, _) in enumerate(fractions) if not (seam and s == 2 * spec.n_sides)]
     return 2 * spec.n_layers * (rows + 1) * sum(own)
 
@@ -155,7 +155,7 @@ def build_mesh(spec: ReboSpec, level: int = 6, *, seam: bool = True) -> ShellMes
     level = check_level(level)
     folded = fold_layer(spec)
     n, nl = spec.n_sides, spec.n_layers
-    P, rows, h, fractions, tab_cols = _grid_layout(spec, level, seam)
+    P, rows, h, fractions, tab_cols = grid_layout(spec, level, seam)
     n_cols = 2 * n + 1 if seam else 2 * n
 
     kind_of = {}

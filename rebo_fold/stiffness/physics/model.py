@@ -73,6 +73,14 @@ def _solve_level(spec: ReboSpec, sheet_key: tuple, level: int, rig: Rig, seam: b
     dofs = 6 * estimate_nodes(spec, level, seam=seam)
     if dofs > MAX_DOFS:
         raise SpecError("level", f"= {level} gives {dofs} DOFs, above {MAX_DOFS}", "a lower level")
+    if spec.n_layers > 1:        # every layer is the same mesh: condense one, chain n (same K to round-off)
+        from .condense import condensed_stiffness
+
+        c = condensed_stiffness(spec, level, sheet, rig, seam)
+        return LevelSolve(level=level, element_size=_element_size(spec, level), stiffness=c.stiffness,
+                          elements=c.elements, nodes=c.nodes, dofs=c.dofs, energy=c.energy,
+                          twist_per_mm=c.twist_per_mm, seconds=time.perf_counter() - t0,
+                          backend=f"{c.backend}, one layer condensed")
     mesh = build_mesh(spec, level, seam=seam)
     system = System(mesh, sheet, rig)
     lin = linear_stiffness(system)
@@ -80,6 +88,12 @@ def _solve_level(spec: ReboSpec, sheet_key: tuple, level: int, rig: Rig, seam: b
     return LevelSolve(level=level, element_size=mesh.row_height, stiffness=lin.stiffness,
                       elements=mesh.n_elements, nodes=mesh.n_nodes, dofs=lin.dofs, energy=energy,
                       twist_per_mm=lin.twist_per_mm, seconds=time.perf_counter() - t0, backend=lin.backend)
+
+
+def _element_size(spec: ReboSpec, level: int) -> float:
+    from .mesh import grid_layout
+
+    return float(grid_layout(spec, level, True)[2])
 
 
 def richardson(k_coarse: float, k_fine: float, h_coarse: float, h_fine: float, order: float = 2.0) -> float:
