@@ -81,6 +81,27 @@ def _model_text(model) -> str:
     return f"{model.name}: {law}" + (f" (R^2 {r2:.4f})" if r2 is not None else "") + f", beta {lo:g}-{hi:g} deg"
 
 
+def _path_rows(p: dict) -> list[tuple[str, str]]:
+    """What the nonlinear path found: how far it went, its limit point, bifurcation, contact, secant."""
+    s, f = p["stroke_mm"], p["force_N"]
+    mesh = p["mesh"]
+    rows = [("nonlinear path", f"corotational shell + ply contact, level {mesh['level']}, {mesh['dofs']} DOFs: "
+                               f"{p['reached_stroke_mm']:.3g} of {p['target_stroke_mm']:.3g} mm in "
+                               f"{len(s) - 1} steps, {p['seconds']:.1f} s"),
+            ("  tangent at rest", f"{p['initial_stiffness_N_per_m']:.1f} N/m (the same mesh's linear K)"),
+            ("  secant at the end", f"{f[-1] / s[-1] * 1000:.1f} N/m ({f[-1]:.2f} N at {s[-1]:.3g} mm)")]
+    lim = p["limit_point"]
+    rows.append(("  first limit point", f"{lim['force_N']:.2f} N at {lim['stroke_mm']:.3g} mm" if lim else "none"))
+    bif = p["first_bifurcation_stroke_mm"]
+    rows.append(("  first bifurcation", f"at {bif:.3g} mm (a negative pivot with the plate held)" if bif
+                 else "none"))
+    first_contact = next((x for x, c in zip(s, p["contacts"]) if c), None)
+    rows.append(("  ply contact", f"from {first_contact:.3g} mm" if first_contact is not None else "none"))
+    if p["stopped"]:
+        rows.append(("  stopped", p["stopped"]))
+    return rows
+
+
 def _physics_rows(report: dict) -> list[tuple[str, str]]:
     """Discretisation, convergence, energy split, rig and sheet of each layer (the physics model's facts)."""
     facts = report["physics"]
@@ -113,6 +134,10 @@ def stiffness(
     calibration: CalibrationOpt = None, hookean_fraction: HookeanOpt = None,
     springs: Annotated[int, typer.Option("--springs", help="Springs in parallel on a robot (K_es = N K).")] = 1,
     stacked: Annotated[int, typer.Option("--stacked", help="Springs stacked end to end (1/K = sum 1/K_i).")] = 1,
+    path: Annotated[Optional[float], typer.Option(
+        "--path", help="Physics: also follow the nonlinear path (corotational shell, ply contact) to MM of "
+                       "stroke; the CSV and plot then hold it.")] = None,
+    path_level: Annotated[int, typer.Option("--path-level", help="Mesh level of the nonlinear path [1].")] = 1,
     as_json: JsonOpt = False, plot: PlotOpt = None, csv: CsvOpt = None, force: ForceOpt = False,
     allow_large: AllowLargeOpt = False,
 ) -> None:
@@ -129,7 +154,7 @@ def stiffness(
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
     result = jobs.stiffness(chosen, model=_model(calibration, model, sheet, level, twist), springs=springs,
                             stacked=stacked, hookean_fraction=hookean_fraction, plot=plot is not None,
-                            csv=csv is not None, allow_large=allow_large)
+                            csv=csv is not None, allow_large=allow_large, path=path, path_level=path_level)
     warn(result)
     report = dict(result.report)
     if plot is not None:
@@ -151,6 +176,8 @@ def stiffness(
         rows.append(("  nesting clearance", f"{chosen.clearance:.3f} mm (need {chosen.required_clearance:.3f})"))
     if "physics" in report:
         rows += _physics_rows(report)
+    if "path" in report["curve"]:
+        rows += _path_rows(report["curve"]["path"])
     strain = report["stress_strain"]
     rows += [
         ("buckling margin", f"{pred.buckling_margin:.1f} deg below 45 deg"),

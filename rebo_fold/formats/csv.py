@@ -64,3 +64,17 @@ def force_stroke_csv(curve: Any, about: Mapping[str, str], points: int = 201) ->
     region = np.where(x <= curve.usable_stroke, "hookean", np.where(x <= curve.solid_stroke, "lock-up", "solid"))
     rows = "".join(f"{a:.6f},{b:.6f},{c:.6f},{d:.9f},{r}\n" for a, b, c, d, r in zip(x, f, k, e, region))
     return head + "stroke_mm,force_N,tangent_stiffness_N_per_m,energy_J,region\n" + rows
+
+
+def path_csv(path: Any, about: Mapping[str, str]) -> str:
+    """The nonlinear force-stroke path point by point: stroke, force, tangent, negative pivots of the tangent
+    (a bifurcation when > 0) and active contacts; ``#`` lines name its source and where it stopped."""
+    d = path.to_dict()
+    head = "".join(f"# {key}: {value}\n" for key, value in about.items())
+    head += (f"# curve: nonlinear path (corotational shell, ply contact), level {d['mesh']['level']}, "
+             f"{d['mesh']['dofs']} DOFs; reached {d['reached_stroke_mm']:.6g} of {d['target_stroke_mm']:.6g} mm\n")
+    if d["stopped"]:
+        head += f"# stopped: {d['stopped']}\n"
+    rows = "".join(f"{s:.6f},{f:.6f},{k:.6f},{n},{c}\n" for s, f, k, n, c in
+                   zip(d["stroke_mm"], d["force_N"], d["tangent_N_per_m"], d["negative_pivots"], d["contacts"]))
+    return head + "stroke_mm,force_N,tangent_stiffness_N_per_m,negative_pivots,contacts\n" + rows

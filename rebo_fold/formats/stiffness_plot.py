@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 from ..stiffness.curve import ForceStrokeCurve
 
 
 def plot_png(curves: Sequence[tuple[str, ForceStrokeCurve]], *, title: str = "REBO force-stroke",
-             dpi: int = 120) -> bytes:
-    """A PNG of one or more force-stroke curves with their regions marked."""
+             dpi: int = 120, paths: Sequence[tuple[str, Any, Any]] = ()) -> bytes:
+    """A PNG of one or more force-stroke curves with their regions marked; ``paths`` adds computed
+    force-stroke paths (label, strokes mm, forces N), e.g. the physics model's nonlinear solve."""
     import io
 
     import matplotlib
@@ -23,6 +25,9 @@ def plot_png(curves: Sequence[tuple[str, ForceStrokeCurve]], *, title: str = "RE
         line, = ax.plot(x, f, label=f"{label}: K = {c.stiffness:.0f} N/m")
         ax.axvline(c.usable_stroke, color=line.get_color(), ls="--", lw=0.8)
         top = max(top, 2.5 * float(c.force(c.usable_stroke)))
+    for label, strokes, forces in paths:
+        ax.plot(strokes, forces, "k-", lw=1.4, label=label)
+        top = max(top, 1.2 * float(max(forces)))
     first = curves[0][1]
     ax.axvspan(0, first.usable_stroke, color="tab:green", alpha=0.08, lw=0)
     ax.axvspan(first.usable_stroke, first.solid_stroke, color="tab:orange", alpha=0.12, lw=0)

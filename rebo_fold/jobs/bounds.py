@@ -59,6 +59,19 @@ PHYSICS_DOFS = Bound("shell-model DOFs (mesh nodes x 6, summed over the levels a
                      "about 30 s", "level", "use a lower --level, fewer --layers or --sides")
 
 
+# the nonlinear path: each Newton iteration differentiates every element and factorises the tangent;
+# one layer at level 2 (about 7,600 DOFs) takes about a minute to the solid
+PATH_DOFS = Bound("path-following shell DOFs (mesh nodes x 6 of the layer spec)", 40000, "about 10 minutes",
+                  "path_level", "use a lower --path-level or fewer --layers")
+
+
+def path_dofs(design, level: int) -> int:
+    from ..stiffness.physics.mesh import estimate_nodes
+
+    specs = design.parts().values() if hasattr(design, "parts") else [design]
+    return sum(6 * estimate_nodes(s, level) for s in specs)
+
+
 def physics_dofs(design, model) -> int:
     """DOFs the physics model solves for ``design`` (0 for another model), estimated from the mesh layout."""
     levels = getattr(model, "solve_levels", None)

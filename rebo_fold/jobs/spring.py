@@ -56,14 +56,17 @@ def _about(model: Any, pred: Any) -> dict[str, str]:
 
 def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: int = 1,
               hookean_fraction: float | None = None, plot: bool = False, csv: bool = False,
-              allow_large: bool = False) -> JobResult[StiffnessValues]:
+              allow_large: bool = False, path: float | None = None, path_level: int = 1) -> JobResult[StiffnessValues]:
     """Predicted stiffness (N/m), usable stroke, stored energy and stress-strain of a design.
 
     With ``plot`` the force-stroke PNG is a single file (role ``plot``), with ``csv`` the sampled
     force-stroke curve (role ``csv``).  A model with extra facts (the physics model: discretisation,
     convergence, energy split, rig, sheet, calibration) adds them under ``physics``; its own
     force-stroke curve is the one reported, plotted and written.  The physics solve is bounded
-    (``bounds.PHYSICS_DOFS``) before any work; ``allow_large`` lifts the bound.
+    (``bounds.PHYSICS_DOFS``) before any work; ``allow_large`` lifts the bound.  ``path`` (mm, physics
+    model, one layer spec) also follows the geometrically nonlinear path with ply contact to that stroke
+    on a mesh of ``path_level`` (bounded by ``bounds.PATH_DOFS``): it is then the curve the CSV holds and
+    the plot draws over the analytic one, and ``report["curve"]["path"]`` says where it limits or buckles.
     """
     from ..pattern.double import DoubleSpec
     from ..stiffness.combine import robot_stiffness, series
@@ -76,10 +79,19 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
         hookean_fraction = number(hookean_fraction, "hookean_fraction", 0.05, 0.99, example=0.8)
     model = _model_or_law(model)
     bounds.PHYSICS_DOFS.check(bounds.physics_dofs(design, model), allow_large)
+    options: dict[str, Any] = {}
+    if path is not None:
+        if not hasattr(model, "force_stroke"):
+            raise SpecError("path", "follows the mechanics of the physics model; a fitted law has none",
+                            "model = physics")
+        rest = (design.outer if isinstance(design, DoubleSpec) else design).geometry.rest_length
+        options["path"] = number(path, "path", 0.0, rest, lo_open=True, unit="mm", example=round(rest / 4, 1))
+        options["path_level"] = whole(path_level, "path_level", 1, 40, example=1)
+        bounds.PATH_DOFS.check(bounds.path_dofs(design, options["path_level"]), allow_large)
     pred = predict(design, model)
     fraction = HOOKEAN_FRACTION if hookean_fraction is None else hookean_fraction
     if hasattr(model, "force_stroke"):          # a model with its own curve (the physics model)
-        curve = model.force_stroke(design, hookean_fraction=fraction)
+        curve = model.force_stroke(design, hookean_fraction=fraction, **options)
     else:
         curve = force_stroke(design, model, stiffness=pred.stiffness, hookean_fraction=fraction)
     stress = stress_strain(design, pred.stiffness)
@@ -104,12 +116,17 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
 
         label = "double" if isinstance(design, DoubleSpec) else "single"
         title = f"{model.name}: {pred.stiffness:.0f} N/m\n{about['discretisation']}"
-        out.add("force_stroke.png", plot_png([(label, curve)], title=title),
+        nonlinear = getattr(curve, "path", None)
+        paths = [] if nonlinear is None else [(f"nonlinear path, level {nonlinear.mesh['level']}",
+                                               nonlinear.strokes, nonlinear.forces)]
+        out.add("force_stroke.png", plot_png([(label, curve)], title=title, paths=paths),
                 role="plot", bundle=False, format="png", model=model.name)
     if csv:
-        from ..formats.csv import force_stroke_csv
+        from ..formats.csv import force_stroke_csv, path_csv
 
-        out.add("force_stroke.csv", force_stroke_csv(curve, about).encode(), role="csv", bundle=False,
+        nonlinear = getattr(curve, "path", None)
+        text = force_stroke_csv(curve, about) if nonlinear is None else path_csv(nonlinear, about)
+        out.add("force_stroke.csv", text.encode(), role="csv", bundle=False,
                 format="csv", units="mm, N, N/m, J", model=model.name)
     warnings = tuple(f"flagged: {f}" for f in pred.flags) + spec_warnings(design)
     values = StiffnessValues(design, model, pred, curve, stress, k_stack, k_es, stacked, springs)

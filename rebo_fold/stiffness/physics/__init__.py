@@ -11,6 +11,8 @@ nothing and never imports openseespy):
 * ``physics_force_stroke(design, model, bifurcation=False)`` -> ``PhysicsCurve``
   (the ``ForceStrokeCurve`` interface, plus model, discretisation, first bifurcation);
 * ``compressed_state(design, stroke_mm, model)`` -> deformed fold3d vertices;
+* ``path_solve(spec, level, sheet, stroke_mm, contact=True)`` -> ``NonlinearCurve``: the
+  corotational path through the stroke (limit point, bifurcation, ply contact);
 * ``Sheet``, ``sheet_preset``, ``load_sheet``, ``resolve_sheet``, ``PRESETS``;
 * ``reference_fe.reference_stiffness(system, element)`` -- the OpenSees check.
 
@@ -27,7 +29,8 @@ _EXPORTS = {
     "layer_stiffness": "model", "PhysicsModel": "model", "PhysicsResult": "model",
     "physics_force_stroke": "stroke", "PhysicsCurve": "stroke", "compressed_state": "stroke",
     "CompressedState": "stroke", "design_physics": "designer", "DesignSpace": "designer",
-    "SolveError": "solve", "load_fit": "calibration",
+    "SolveError": "solve", "load_fit": "calibration", "path_solve": "nonlinear", "PathSolver": "nonlinear",
+    "NonlinearCurve": "nonlinear", "condensed_stiffness": "condense",
 }
 
 

@@ -9,7 +9,10 @@ What is solved and what is not, said plainly:
   so this is an estimate of where a limit point may come, not a path-following
   solve);
 * lock-up and the solid stack are the stack model of ``stiffness.curve``
-  (plies piling up), not a contact solve.
+  (plies piling up), not a contact solve;
+* with ``path=MM`` the curve also carries the geometrically nonlinear path of
+  the mechanics with ply contact (``nonlinear.path_solve``): its limit point,
+  bifurcation and solid rise.
 
 ``compressed_state`` returns the deformed fold3d vertices at a stroke from the
 linear solution; it refuses strokes past the small-rotation range of the
@@ -45,6 +48,7 @@ class PhysicsCurve(ForceStrokeCurve):
     bifurcation_stroke: float = math.inf         # mm, first bifurcation (linearised), inf if not computed/none
     discretisation: tuple = field(default=())    # one dict per layer
     sources: tuple[str, ...] = ()
+    path: Any = None                             # nonlinear.NonlinearCurve when the path was followed
 
     @property
     def usable_stroke(self) -> float:
@@ -55,6 +59,8 @@ class PhysicsCurve(ForceStrokeCurve):
         d.update({"model": self.model, "discretisation": list(self.discretisation),
                   "first_bifurcation_stroke_mm": None if math.isinf(self.bifurcation_stroke)
                   else self.bifurcation_stroke, "sources": list(self.sources)})
+        if self.path is not None:
+            d["path"] = self.path.to_dict()
         return d
 
 
@@ -64,10 +70,23 @@ def _parts(design: ReboSpec | DoubleSpec) -> dict[str, ReboSpec]:
 
 def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel | None = None, *,
                          bifurcation: bool = False, hookean_fraction: float = HOOKEAN_FRACTION,
-                         stack_modulus_MPa: float = STACK_MODULUS_MPA) -> PhysicsCurve:
-    """The force-stroke curve of a single or double spring from the shell model (see module doc)."""
+                         stack_modulus_MPa: float = STACK_MODULUS_MPA, path: float | None = None,
+                         path_level: int = 1) -> PhysicsCurve:
+    """The force-stroke curve of a single or double spring from the shell model (see module doc).
+    ``path`` (mm) also follows the geometrically nonlinear path with ply contact to that stroke, on a
+    mesh of ``path_level`` (``nonlinear.path_solve``; one layer spec: a double is refused)."""
     model = model or PhysicsModel()
     parts = _parts(design)
+    nonlinear = None
+    if path is not None:
+        from .mesh import check_level
+        from .nonlinear import path_solve
+
+        if isinstance(design, DoubleSpec):
+            raise SpecError("path", "follows the path of one layer spec; a concentric pair is two paths",
+                            "part = outer, or the inner layer's spec")
+        level = check_level(path_level)
+        nonlinear = path_solve(design, level, sheet_for(design, model.sheet), float(path), contact=True)
     results = {name: model.solve(spec) for name, spec in parts.items()}
     k = sum(r.stiffness for r in results.values())
     stroke_cr = math.inf
@@ -84,9 +103,13 @@ def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel | No
                "lock-up and solid: stack model (stiffness.curve), not a contact solve"]
     if bifurcation:
         sources.append("end of the Hookean region capped at the first bifurcation (linearised buckling)")
+    if nonlinear is not None:
+        sources.append(f"nonlinear path: corotational shell with ply contact, level {nonlinear.mesh['level']}, "
+                       f"{nonlinear.mesh['dofs']} DOFs, to {nonlinear.reached:.3g} mm"
+                       + (f" ({nonlinear.stopped})" if nonlinear.stopped else ""))
     return PhysicsCurve(stiffness=k, rest_length=specs[0].geometry.rest_length, stack_height=h,
                         solid_stiffness=solid, hookean_fraction=hookean_fraction, model=model.name,
-                        bifurcation_stroke=stroke_cr,
+                        bifurcation_stroke=stroke_cr, path=nonlinear,
                         discretisation=tuple({"part": n, **r.discretisation()} for n, r in results.items()),
                         sources=tuple(sources))
 

@@ -1,0 +1,156 @@
+"""Geometrically nonlinear forces of the shell mesh: corotational elements and crease springs.
+
+The element-independent corotational formulation (Rankin & Nour-Omid 1988;
+Felippa & Haugen 2005): each triangle carries a frame that follows its
+current corners (e1 along edge 1-2, e3 normal, as ``elements.frames``);
+in that frame the strains are small, so the *same* local DKT + GT9 matrix
+gives the energy of the local deformational displacements
+
+    u_i = R_e (x_i - x_c) - X_i,      theta_i = log(R_e R_i R_e0^T)
+
+(``R_i`` the node's rotation from the rest state, multiplicative).  The
+internal force is the exact gradient of that energy with respect to the node
+positions and spatial spins, derived by hand below (the frame's spin from
+its corners, T_s^-1 of the rotation vectors); the tangent is the central
+difference of that force, element by element and vectorised (36 force
+evaluations over all elements at once).  A crease spring of ``crease``
+works in the frame of its first node, rotated with it, on the relative
+translation and the relative rotation log(R_a^T R_b): objective, and at rest
+exactly the linear spring.  At the rest state the tangent is the linear
+stiffness, so the nonlinear solve starts on the small-strain K.
+
+Units: mm, N, N mm; rotations in radians.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import elements as el
+
+EPS_ROT = 1e-8          # below this rotation angle the series forms are used
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) cross-product matrices of (..., 3) vectors."""
+    z = np.zeros(v.shape[:-1])
+    return np.stack([np.stack([z, -v[..., 2], v[..., 1]], -1),
+                     np.stack([v[..., 2], z, -v[..., 0]], -1),
+                     np.stack([-v[..., 1], v[..., 0], z], -1)], -2)
+
+
+def exp_map(w: np.ndarray) -> np.ndarray:
+    """Rotation matrices exp([w]x) (Rodrigues), (..., 3) -> (..., 3, 3)."""
+    th = np.linalg.norm(w, axis=-1)[..., None, None]
+    small = th < EPS_ROT
+    safe = np.where(small, 1.0, th)
+    a = np.where(small, 1.0 - th ** 2 / 6.0, np.sin(safe) / safe)
+    b = np.where(small, 0.5 - th ** 2 / 24.0, (1.0 - np.cos(safe)) / safe ** 2)
+    W = skew(w)
+    return np.eye(3) + a * W + b * (W @ W)
+
+
+def log_map(R: np.ndarray) -> np.ndarray:
+    """Rotation vectors of rotation matrices (angles below pi), (..., 3, 3) -> (..., 3)."""
+    c = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
+    th = np.arccos(c)
+    v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1)
+    s = np.sin(th)
+    small = th < 1e-6
+    factor = np.where(small, 0.5 + th ** 2 / 12.0, th / (2.0 * np.where(small, 1.0, s)))
+    return factor[..., None] * v
+
+
+def ts_inverse(theta: np.ndarray) -> np.ndarray:
+    """T_s(theta)^-1: maps the spatial spin of exp([theta]x) to the change of theta, (..., 3) -> (..., 3, 3)."""
+    th = np.linalg.norm(theta, axis=-1)[..., None, None]
+    small = th < 1e-4
+    safe = np.where(small, 1.0, th)
+    half = safe / 2.0
+    c = np.where(small, 1.0 / 12.0 + th ** 2 / 720.0, (1.0 - half / np.tan(half)) / safe ** 2)
+    T = skew(theta)
+    return np.eye(3) - 0.5 * T + c * (T @ T)
+
+
+class ElementSet:
+    """The triangles of a mesh at their rest state: initial frames, local corners, local matrices."""
+
+    def __init__(self, X: np.ndarray, tri: np.ndarray, K_local: np.ndarray):
+        self.tri = tri
+        x0 = X[tri]
+        self.R0, _xy, _ = el.frames(x0)
+        self.Xbar = np.einsum("eij,ekj->eki", self.R0, x0 - x0.mean(axis=1, keepdims=True))   # (E, 3, 3)
+        self.K = K_local                                                                        # (E, 18, 18)
+
+    def forces(self, xe: np.ndarray, Re: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Energy (E,) and internal force (E, 18) -- per node (f_x, moment) -- of elements with corner
+        positions ``xe`` (E, 3, 3) and corner rotations ``Re`` (E, 3, 3, 3)."""
+        R, xy, _ = el.frames(xe)
+        r = xe - xe.mean(axis=1, keepdims=True)
+        ubar = np.einsum("eij,ekj->eki", R, r) - self.Xbar                                      # (E, 3, 3)
+        Rbar = np.einsum("eij,ekjl,eml->ekim", R, Re, self.R0)                                   # R R_i R0^T
+        tbar = log_map(Rbar)                                                                     # (E, 3, 3)
+        d = np.concatenate([ubar, tbar], axis=2).reshape(len(xe), 18)
+        fl = np.einsum("eij,ej->ei", self.K, d).reshape(len(xe), 3, 6)
+        energy = 0.5 * np.einsum("ei,ei->e", d, fl.reshape(len(xe), 18))
+        G = np.einsum("eji,ekj->eki", R, fl[:, :, :3])                                           # Re^T g_u
+        H = ts_inverse(tbar)
+        M = np.einsum("eji,ekj->eki", R, np.einsum("ekji,ekj->eki", H, fl[:, :, 3:]))           # Re^T H^T g_t
+        fx = G - G.mean(axis=1, keepdims=True)
+        V = np.cross(G, r).sum(axis=1) - M.sum(axis=1)                                           # couples the spin
+        P = np.einsum("eij,ej->ei", R, V)
+        e2, e3 = R[:, 1], R[:, 2]
+        L = np.linalg.norm(xe[:, 1] - xe[:, 0], axis=1)
+        a, b = xy[:, 2, 0], xy[:, 2, 1]
+        c12 = (-(P[:, 1] + P[:, 0] * a / b)[:, None] * e3 + P[:, 2:3] * e2) / L[:, None]
+        c13 = (P[:, 0] / b)[:, None] * e3
+        fx[:, 0] -= c12 + c13
+        fx[:, 1] += c12
+        fx[:, 2] += c13
+        return energy, np.concatenate([fx, M], axis=2).reshape(len(xe), 18)
+
+
+class SpringSet:
+    """Crease springs: zero-length, in the frame of node a rotated with it (see module doc)."""
+
+    def __init__(self, pa: np.ndarray, pb: np.ndarray, frame: np.ndarray, k_trans: np.ndarray, k_rot: np.ndarray):
+        self.pa, self.pb, self.F = pa, pb, frame
+        self.kt, self.kr = k_trans, k_rot                    # (P, 3) times the crease length
+
+    def forces(self, xa: np.ndarray, xb: np.ndarray, Ra: np.ndarray, Rb: np.ndarray):
+        """Energy (P,) and force (P, 12): (f_xa, m_a, f_xb, m_b)."""
+        r = xb - xa
+        d = np.einsum("pij,pkj,pk->pi", self.F, Ra, r)                  # F0 Ra^T r
+        theta = log_map(np.einsum("pji,pjk->pik", Ra, Rb))               # log(Ra^T Rb)
+        phi = np.einsum("pij,pj->pi", self.F, theta)
+        energy = 0.5 * (self.kt * d ** 2).sum(1) + 0.5 * (self.kr * phi ** 2).sum(1)
+        g = np.einsum("pij,pkj,pk->pi", Ra, self.F, self.kt * d)         # Ra F0^T kt d
+        h = np.einsum("pji,pj->pi", self.F, self.kr * phi)               # F0^T kr phi (body frame)
+        m = np.einsum("pij,pkj,pk->pi", Ra, ts_inverse(theta), h)        # Ra H^T h
+        return energy, np.concatenate([-g, np.cross(g, r) - m, g, m], axis=1)
+
+
+def fd_tangent(force, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:
+    """(E, n, n) central-difference Jacobian of ``force(x, R)`` (E, n) with respect to each node's
+    position and spatial spin; ``x`` (E, k, 3), ``R`` (E, k, 3, 3), n = 6 k.  Symmetrised: at an
+    equilibrium the spin-based tangent of a conservative system is symmetric."""
+    E, k = x.shape[:2]
+    J = np.empty((E, 6 * k, 6 * k))
+    for node in range(k):
+        for c in range(6):
+            col = 6 * node + c
+            if c < 3:
+                xp, xm = x.copy(), x.copy()
+                xp[:, node, c] += h_x
+                xm[:, node, c] -= h_x
+                fp, fm = force(xp, R)[1], force(xm, R)[1]
+                J[:, :, col] = (fp - fm) / (2 * h_x)
+            else:
+                w = np.zeros(3)
+                w[c - 3] = h_r
+                Rp, Rm = R.copy(), R.copy()
+                Rp[:, node] = exp_map(w) @ R[:, node]
+                Rm[:, node] = exp_map(-w) @ R[:, node]
+                fp, fm = force(x, Rp)[1], force(x, Rm)[1]
+                J[:, :, col] = (fp - fm) / (2 * h_r)
+    return 0.5 * (J + np.transpose(J, (0, 2, 1)))

@@ -1,0 +1,307 @@
+"""Path-following through the stroke: the geometrically nonlinear (corotational) shell under the rig.
+
+What is solved: the plate moves the top ring down by the stroke s (displacement
+control, rotations and twist held, the bottom ring held), and at each stroke
+the equilibrium of the corotational shell and crease springs
+(``corotational``) is found by Newton's method from a tangent predictor.
+Steps grow after easy steps and are cut after failed ones; a stroke that
+cannot be reached after ``MAX_CUTS`` cuts stops the solve with a
+``SolveError`` naming the step and the last converged stroke.
+
+Reported per converged stroke: the plate force F (N), the tangent dF/ds
+(N/m, from the condensed tangent) and the number of negative pivots of the
+tangent with the plate held.  The first stroke with a negative pivot is the
+first bifurcation (or snap-back) under displacement control; a tangent dF/ds
+falling to zero is a limit point of the force.  The secant stiffness over a
+range is F(s)/s.
+
+Contact between the plies is penalty contact (``contact``): nodes of one
+half-layer against the faces of its neighbours, active when they come closer
+than one sheet thickness.  Units: mm, N, N/m.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from ...errors import SpecError
+from . import elements as el
+from .assemble import Rig, System
+from .corotational import ElementSet, SpringSet, exp_map, fd_tangent
+from .solve import SolveError
+
+MAX_ITERATIONS = 14
+MAX_CUTS = 6
+MAX_STEPS = 400
+RTOL = 1e-7                  # residual / the force scale K0 * stroke of the solve
+
+
+@dataclass(frozen=True)
+class StrokePoint:
+    stroke: float            # mm
+    force: float             # N, pushing back on the plate
+    tangent: float           # N/m, dF/ds
+    negative_pivots: int     # of the tangent with the plate held
+    iterations: int
+    contacts: int = 0        # active contact points
+
+
+@dataclass(frozen=True)
+class NonlinearCurve:
+    """The force-stroke path of the nonlinear solve and what happened on it."""
+
+    points: tuple[StrokePoint, ...]
+    initial_stiffness: float                 # N/m, the tangent at rest (= the linear K of the same mesh)
+    first_bifurcation: float | None          # mm: first stroke with a negative pivot (bracketed below it)
+    limit_point: tuple[float, float] | None  # (stroke mm, force N) where dF/ds first falls to <= 0
+    target: float                            # mm asked for
+    stopped: str = ""                        # why the solve ended early, if it did
+    mesh: dict = field(default_factory=dict)
+    seconds: float = 0.0
+
+    @property
+    def strokes(self) -> np.ndarray:
+        return np.array([0.0] + [p.stroke for p in self.points])
+
+    @property
+    def forces(self) -> np.ndarray:
+        return np.array([0.0] + [p.force for p in self.points])
+
+    @property
+    def reached(self) -> float:
+        return self.points[-1].stroke if self.points else 0.0
+
+    @property
+    def monotone(self) -> int:
+        """How many points (rest included) the path has before its stroke first goes back (a snap-back)."""
+        s = self.strokes
+        back = np.flatnonzero(np.diff(s) <= 0)
+        return int(back[0]) + 1 if len(back) else len(s)
+
+    @property
+    def reached_first(self) -> float:
+        """The largest stroke reached before the first snap-back."""
+        return float(self.strokes[: self.monotone].max())
+
+    def secant(self, stroke: float) -> float:
+        """F(s)/s in N/m, interpolated on the path before its first snap-back."""
+        top = self.reached_first
+        if not 0 < stroke <= top + 1e-12:
+            raise SpecError("stroke", f"= {stroke:g} mm was not reached by the solve ({top:g} mm)",
+                            f"stroke <= {top:g}")
+        k = self.monotone
+        return float(np.interp(stroke, self.strokes[:k], self.forces[:k])) / stroke * 1000.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"stroke_mm": self.strokes.tolist(), "force_N": self.forces.tolist(),
+                "tangent_N_per_m": [self.initial_stiffness] + [p.tangent for p in self.points],
+                "negative_pivots": [0] + [p.negative_pivots for p in self.points],
+                "contacts": [0] + [p.contacts for p in self.points],
+                "initial_stiffness_N_per_m": self.initial_stiffness,
+                "first_bifurcation_stroke_mm": self.first_bifurcation,
+                "limit_point": None if self.limit_point is None else
+                {"stroke_mm": self.limit_point[0], "force_N": self.limit_point[1]},
+                "target_stroke_mm": self.target, "reached_stroke_mm": self.reached, "stopped": self.stopped,
+                "mesh": self.mesh, "seconds": self.seconds}
+
+
+class PathSolver:
+    """The corotational mesh under the rig; ``solve(stroke)`` follows the path (see module doc)."""
+
+    def __init__(self, system: System, contact: Any = None):
+        if system.rig != Rig():
+            raise SpecError("rig", "the path-following solve holds the plate's twist and clamps the ends",
+                            "twist = held")
+        self.system = system
+        m = system.mesh
+        self.n = m.n_nodes
+        _R, Km, Kb = system.element_data
+        self.elements = ElementSet(m.xyz, m.tri, el.expand(Km, Kb))
+        self.springs = SpringSet(system.pa, system.pb, system.frame, system.k_trans * system.length[:, None],
+                                 system.k_rot * system.length[:, None])
+        self.contact = contact
+        bottom, top = m.ring(0), m.ring(2 * m.spec.n_layers)
+        prescribed = np.zeros((self.n, 6), dtype=bool)
+        prescribed[bottom] = prescribed[top] = True
+        self.free = np.flatnonzero(~prescribed.ravel())
+        self.stroke_dir = np.zeros(6 * self.n)
+        self.stroke_dir[6 * top + 2] = -1.0                 # compression: the plate moves down
+        # the COO pattern of the tangent, built once
+        tri_dofs = (6 * m.tri[:, :, None] + np.arange(6)).reshape(len(m.tri), 18)
+        pair_dofs = np.concatenate([6 * system.pa[:, None] + np.arange(6), 6 * system.pb[:, None] + np.arange(6)], 1)
+        self._dofs = (tri_dofs, pair_dofs)
+
+    # -- forces and tangent ----------------------------------------------------------
+    def internal(self, x: np.ndarray, R: np.ndarray, tangent: bool = True):
+        """Internal force (6N,) and, with ``tangent``, the tangent (6N x 6N, CSR) at state (x, R)."""
+        m, s = self.system.mesh, self.springs
+        tri_dofs, pair_dofs = self._dofs
+        xe, Re = x[m.tri], R[m.tri]
+        _, fe = self.elements.forces(xe, Re)
+        xs = np.stack([x[s.pa], x[s.pb]], 1)
+        Rs = np.stack([R[s.pa], R[s.pb]], 1)
+
+        def spring_force(xx, RR):
+            return s.forces(xx[:, 0], xx[:, 1], RR[:, 0], RR[:, 1])
+
+        _, fs = spring_force(xs, Rs)
+        f = np.zeros(6 * self.n)
+        np.add.at(f, tri_dofs.ravel(), fe.ravel())
+        np.add.at(f, pair_dofs.ravel(), fs.ravel())
+        parts_v = []
+        parts_r, parts_c = [], []
+        if tangent:
+            Ke = fd_tangent(self.elements.forces, xe, Re)
+            Ks = fd_tangent(spring_force, xs, Rs)
+            parts_v += [Ke.ravel(), Ks.ravel()]
+            parts_r += [np.repeat(tri_dofs, 18, 1).ravel(), np.repeat(pair_dofs, 12, 1).ravel()]
+            parts_c += [np.tile(tri_dofs, (1, 18)).ravel(), np.tile(pair_dofs, (1, 12)).ravel()]
+        if self.contact is not None:
+            fc, (vc, rc, cc) = self.contact.forces(x, tangent)
+            f += fc
+            parts_v.append(vc)
+            parts_r.append(rc)
+            parts_c.append(cc)
+        if not tangent:
+            return f, None
+        K = sp.csr_matrix((np.concatenate(parts_v), (np.concatenate(parts_r), np.concatenate(parts_c))),
+                          shape=(6 * self.n,) * 2)
+        return f, K
+
+    @staticmethod
+    def _update(x: np.ndarray, R: np.ndarray, du: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        d = du.reshape(-1, 6)
+        return x + d[:, :3], np.einsum("nij,njk->nik", exp_map(d[:, 3:]), R)
+
+    def _factor(self, K: sp.csr_matrix):
+        Kff = K[self.free][:, self.free].tocsc()
+        lu = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        negative = int(np.sum(lu.U.diagonal() < 0))      # Sylvester: symmetric elimination, no pivoting
+        return Kff, lu, negative
+
+    def _reaction_tangent(self, K: sp.csr_matrix, lu) -> float:
+        """dF/ds (N/mm) of the plate with the free DOFs in equilibrium."""
+        t = self.stroke_dir
+        Kt = K @ t
+        kfd = Kt[self.free]
+        dq = -lu.solve(kfd)
+        du = t.copy()
+        du[self.free] += dq
+        return float(t @ (K @ du))
+
+    # -- the path ----------------------------------------------------------------------
+    def solve(self, stroke: float, steps: int = 20, progress=None, max_seconds: float | None = None,
+              strict: bool = True) -> NonlinearCurve:
+        """Follow the path to ``stroke`` mm in about ``steps`` steps (grown and cut as needed).  A stroke that
+        cannot be reached (past a snap-back the path turns back in the stroke itself, which displacement
+        control cannot follow) raises ``SolveError`` (``strict``) or ends the path there, saying why."""
+        if isinstance(stroke, bool) or not isinstance(stroke, (int, float)) or not stroke > 0:
+            raise SpecError("stroke", f"= {stroke!r} must be a positive number of mm", "stroke = 5")
+        t0 = time.perf_counter()
+        m = self.system.mesh
+        x = m.xyz.copy()
+        R = np.repeat(np.eye(3)[None], self.n, axis=0)
+        f, K = self.internal(x, R)
+        _, lu, neg = self._factor(K)
+        k0 = self._reaction_tangent(K, lu)
+        scale = abs(k0) * stroke
+        ds_max = stroke / steps
+        ds = ds_max
+        s = 0.0
+        points: list[StrokePoint] = []
+        bif: float | None = None
+        limit: tuple[float, float] | None = None
+        stopped = ""
+        cuts = 0
+        steps_taken = 0
+        while s < stroke - 1e-12 and steps_taken < MAX_STEPS:
+            if max_seconds is not None and time.perf_counter() - t0 > max_seconds:
+                stopped = f"time budget of {max_seconds:g} s spent at {s:.3f} mm"
+                break
+            step = min(ds, stroke - s)
+            ok, state = self._newton(x, R, K, lu, step, scale)
+            if not ok:
+                cuts += 1
+                ds = step / 2.0
+                if cuts > MAX_CUTS:
+                    error = SolveError("path following", f"no equilibrium within {step:.2g} mm past the last "
+                                       f"converged stroke after {MAX_CUTS} step cuts", last_stroke=s)
+                    if strict or not points:
+                        raise error
+                    stopped = str(error)
+                    break
+                continue
+            x, R, f, K, iters = state
+            _Kff, lu, neg = self._factor(K)
+            s += step
+            steps_taken += 1
+            force = float(self.stroke_dir @ f)
+            kt = self._reaction_tangent(K, lu) * 1000.0
+            n_contact = self.contact.active if self.contact is not None else 0
+            points.append(StrokePoint(stroke=s, force=force, tangent=kt, negative_pivots=neg, iterations=iters,
+                                      contacts=n_contact))
+            if progress:
+                progress(f"stroke {s:.3f} mm: {force:.3f} N, tangent {kt:.1f} N/m, {neg} negative pivot(s)")
+            if bif is None and neg > 0:
+                bif = s
+            if limit is None and kt <= 0 and len(points) > 1:
+                limit = (points[-2].stroke, points[-2].force)
+            cuts = max(cuts - 1, 0)
+            if iters <= 4:
+                ds = min(ds * 1.5, ds_max)
+        mesh = {"level": m.level, "nodes": m.n_nodes, "elements": m.n_elements, "dofs": len(self.free)}
+        return NonlinearCurve(points=tuple(points), initial_stiffness=k0 * 1000.0, first_bifurcation=bif,
+                              limit_point=limit, target=float(stroke), stopped=stopped, mesh=mesh,
+                              seconds=time.perf_counter() - t0)
+
+    def _newton(self, x, R, K, lu, step: float, scale: float):
+        """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state)."""
+        t = self.stroke_dir * step
+        du = t.copy()
+        du[self.free] += -lu.solve((K @ t)[self.free])
+        x1, R1 = self._update(x, R, du)
+        for it in range(1, MAX_ITERATIONS + 1):
+            f, K1 = self.internal(x1, R1)
+            r = f[self.free]
+            if not np.all(np.isfinite(r)):
+                return False, None
+            norm = float(np.abs(r).max())
+            if norm <= RTOL * scale:
+                return True, (x1, R1, f, K1, it)
+            Kff = K1[self.free][:, self.free].tocsc()
+            try:
+                lu1 = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                options={"SymmetricMode": True})
+            except RuntimeError:
+                return False, None
+            dq = -lu1.solve(r)
+            if not np.all(np.isfinite(dq)) or np.abs(dq).max() > 0.5 * max(step, 1.0) * 10:
+                return False, None
+            du = np.zeros(6 * self.n)
+            du[self.free] = dq
+            x1, R1 = self._update(x1, R1, du)
+        return False, None
+
+
+def path_solve(spec, level: int, sheet, stroke: float, *, steps: int = 20, contact: bool = False,
+               progress=None, max_seconds: float | None = None, strict: bool = True) -> NonlinearCurve:
+    """The nonlinear force-stroke path of one layer spec (see module doc)."""
+    from .mesh import build_mesh
+
+    system = System(build_mesh(spec, level), sheet)
+    plies = None
+    if contact:
+        from .contact import PlyContact
+
+        plies = PlyContact(system.mesh, sheet.thickness)
+    return PathSolver(system, plies).solve(stroke, steps=steps, progress=progress, max_seconds=max_seconds,
+                                           strict=strict)
+
+
+__all__ = ["NonlinearCurve", "PathSolver", "StrokePoint", "path_solve"]
