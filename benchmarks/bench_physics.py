@@ -84,6 +84,16 @@ def main() -> None:
     t, c = timed(lambda: physics_force_stroke(spec, PhysicsModel(sheet=sheet), bifurcation=True), repeat=1)
     rows.append(("  ... with the linearised buckling check", t, 20.0,
                  f"first bifurcation at {c.bifurcation_stroke:.1f} mm"))
+    from rebo_fold.stiffness.physics.nonlinear import path_solve
+
+    for layers, level, stroke in ((1, 1, 9.2), (1, 2, 9.2), (2, 2, 6.0)):
+        sp_ = calibration.specimen(45.0).replace(n_layers=layers)
+        t, pc = timed(lambda sp_=sp_, level=level, stroke=stroke: path_solve(sp_, level, sheet, stroke, contact=True,
+                                                                              strict=False), repeat=1)
+        lim = f"limit {pc.limit_point[1]:.1f} N at {pc.limit_point[0]:.2f} mm" if pc.limit_point else "no limit"
+        rows.append((f"nonlinear path, 45 deg, {layers} layer(s), level {level} ({pc.mesh['dofs']} DOFs), to "
+                     f"{stroke:g} mm with ply contact", t, 20.0 if layers == 8 else None,
+                     f"{len(pc.points)} steps, reached {pc.reached:.2f} mm, {lim}"))
     try:
         from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
 

@@ -165,13 +165,33 @@ def test_cli_fold_stroke_writes_the_compressed_meshes_and_fold_frame(tmp_path):
 
 def test_cli_design_physics_reaches_a_target_the_law_refuses():
     assert run("design", "--stiffness", "3000").exit_code == 2                 # out of the law's reach
-    res = run("design", "--model", "physics", "--stiffness", "3000", "--json")
+    args = ("design", "--model", "physics", "--stiffness", "3000", "--sheet", "card-300gsm")
+    res = run(*args, "--json")
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["model"].startswith("physics shell model") and data["designs"]
     for d in data["designs"]:
         assert abs(d["error"]) <= 0.02 and 4 <= d["spec"]["n_sides"] <= 12
-        assert d["flags"][0].startswith("sheet ") and "confirmed by the shell model" in d["origin"]
-    table = run("design", "--model", "physics", "--stiffness", "3000", "--sheet", "card-300gsm")
+        assert d["flags"][0] == "sheet card-300gsm (0.4 mm)" and "confirmed by the shell model" in d["origin"]
+        assert d["spec"]["thickness"] == 0.4
+    table = run(*args)                                                          # the same search, cached
     assert table.exit_code == 0, table.output
     assert "sides  a mm dz mm sheet" in table.stdout and "card-300gsm" in table.stdout
+
+
+def test_the_server_lists_the_physics_model_and_answers_with_the_jobs_facts():
+    from fastapi.testclient import TestClient
+
+    from rebo_fold.server import create_app
+
+    with TestClient(create_app()) as client:
+        models = client.get("/api/models").json()
+        row = next(m for m in models["models"] if m["key"] == "physics")
+        assert row["kind"] == "physics" and row["calibration"]["version"] == 1 and models["default"] == "paper"
+        reply = client.post("/api/stiffness", json={"cone_angle_deg": 35, "tuck_mm": 6, "n_layers": 2,
+                                                    "model": "physics"})
+        assert reply.status_code == 200, reply.text
+        report = reply.json()["report"]
+    expected = jobs.stiffness(SPEC, model=PhysicsModel()).report["prediction"]["stiffness_N_per_m"]
+    assert report["prediction"]["stiffness_N_per_m"] == pytest.approx(expected, rel=1e-12)
+    assert report["physics"]["layers"]["single"]["discretisation"]["method"] == "richardson(2, 3)"

@@ -137,3 +137,21 @@ def test_the_stiffness_job_and_cli_follow_the_path(tmp_path):
         p["limit_point"]["stroke_mm"])
     bad = CliRunner().invoke(app, ["stiffness", "--model", "physics", "--layers", "1", "--path", "50"])
     assert bad.exit_code == 2 and bad.stderr.startswith("rebo: error: --path: ")
+
+
+def test_fold_nonlinear_writes_a_stroke_the_linear_field_refuses(tmp_path):
+    args = ["fold", "--cone-angle", "45", "--tuck", "6", "--layers", "1", "--stroke", "6", "--level", "1",
+            "--format", "fold", "--no-preview"]
+    refused = CliRunner().invoke(app, [*args, "--out", str(tmp_path / "a")])
+    assert refused.exit_code == 2 and "small-rotation range" in refused.stderr
+    res = CliRunner().invoke(app, [*args, "--nonlinear", "--out", str(tmp_path / "b")])
+    assert res.exit_code == 0, res.output
+    assert "nonlinear path of the shell model" in res.stdout
+    frame = json.loads((tmp_path / "b" / "rebo-single-stroke6mm.fold").read_text())["file_frames"][0]
+    xyz = np.array(frame["vertices_coords"])
+    assert np.ptp(xyz[:, 2]) == pytest.approx(10.0 - 6.0, abs=1e-6)       # the plate 6 mm down, the bottom held
+    folded = jobs.fold(LAYER45, formats=["fold"], solid=False, preview=False).values.folded
+    edges = folded.pattern.edges_vertices
+    rest = np.linalg.norm(np.diff(folded.coords3d[edges], axis=1), axis=2)
+    now = np.linalg.norm(np.diff(xyz[edges], axis=1), axis=2)
+    assert np.abs(now / rest - 1).max() < 0.3         # large rotations; edges across creases open a little

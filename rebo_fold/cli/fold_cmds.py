@@ -61,6 +61,8 @@ def fold_command(
         = None,
     level: Annotated[Optional[str], typer.Option("--level", help="With --stroke: fast, converged or a mesh level.")]
         = None,
+    nonlinear: Annotated[bool, typer.Option("--nonlinear", help="With --stroke: follow the nonlinear path "
+                                            "(corotational shell, ply contact) to any stroke it reaches.")] = False,
     as_json: JsonOpt = False, allow_large: AllowLargeOpt = False, quiet: QuietOpt = False,
 ) -> None:
     """Fold a design: rest-state meshes (STL/3MF/OBJ/PLY mm, GLB m +Y up), printable solids, FOLD with the
@@ -83,7 +85,7 @@ def fold_command(
     with progress(quiet) as report:
         result = jobs.fold(chosen, part=part, formats=formats, solid=solid and stroke is None, caps=caps,
                            preview=preview, stem=preset or "rebo", progress=report, allow_large=allow_large,
-                           stroke=stroke, model=model)
+                           stroke=stroke, model=model, nonlinear=nonlinear)
     warn(result)
     manifest = write_bundle(result, out, force)
     if as_json:

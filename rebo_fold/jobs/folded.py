@@ -35,7 +35,8 @@ def _item(folded: Any, name: str) -> Any:
     return folded if name in ("single", "assembly") else getattr(folded, name)
 
 
-def _compressed(design: Design, folded: Any, stroke: float, model: Any, allow_large: bool) -> tuple[Any, dict]:
+def _compressed(design: Design, folded: Any, stroke: float, model: Any, allow_large: bool,
+                nonlinear: bool = False) -> tuple[Any, dict]:
     """The folded design compressed by ``stroke`` mm by the physics model: the same meshes with every
     vertex moved, and what the state is (force, the stroke the model can reach, its source)."""
     import dataclasses
@@ -50,8 +51,11 @@ def _compressed(design: Design, folded: Any, stroke: float, model: Any, allow_la
         raise SpecError("model", f"'{model.name}' is a fitted law: it has no mechanics to give a compressed shape",
                         "model = physics")
     level = compressed_level(model)
-    bounds.PHYSICS_DOFS.check(bounds.physics_dofs(design, dataclasses.replace(model, level=level)), allow_large)
-    state = compressed_state(design, stroke, model, level=level)
+    if nonlinear:
+        bounds.PATH_DOFS.check(bounds.path_dofs(design, level), allow_large)
+    else:
+        bounds.PHYSICS_DOFS.check(bounds.physics_dofs(design, dataclasses.replace(model, level=level)), allow_large)
+    state = compressed_state(design, stroke, model, level=level, nonlinear=nonlinear)
     if isinstance(design, DoubleSpec):
         outer = dataclasses.replace(folded.outer, coords3d=state.coords["outer"])
         inner = dataclasses.replace(folded.inner, coords3d=state.coords["inner"])
@@ -73,7 +77,8 @@ def compressed_level(model: Any) -> int:
 def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat] = tuple(FoldFormat),
          solid: bool = True, caps: bool = False, preview: bool = True, stem: str = "rebo",
          command: str = "fold", progress: Callable[[str], None] | None = None,
-         allow_large: bool = False, stroke: float | None = None, model: Any = None) -> JobResult[FoldValues]:
+         allow_large: bool = False, stroke: float | None = None, model: Any = None,
+         nonlinear: bool = False) -> JobResult[FoldValues]:
     """Every file of ``rebo fold`` and the measurements of each item.
 
     Per item: the rest-state mesh in each mesh format (``STEM-ITEM.EXT``), the
@@ -84,7 +89,9 @@ def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat
     With ``stroke`` (mm) the spring is compressed by the physics ``model`` (default: the registered
     one): the meshes, the FOLD frame and the preview are of the compressed state
     (``STEM-ITEM-strokeXmm.EXT``; no solids: a thickened deformed sheet is not checked), and
-    ``report["stroke"]`` says the force, the model and the largest stroke it can reach.
+    ``report["stroke"]`` says the force, the model and the largest stroke it can reach: the linear
+    field's small-rotation range, or any stroke up to the solid with ``nonlinear`` (the corotational
+    path with ply contact, bounded by ``bounds.PATH_DOFS``; the mesh level is the model's finest).
     """
     from ..errors import SpecError
     from ..fold3d import fold as fold_design
@@ -95,6 +102,8 @@ def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat
 
     if caps and not solid:
         raise SpecError("--caps", "needs the solid", "drop --no-solid")
+    if nonlinear and stroke is None:
+        raise SpecError("nonlinear", "follows the path to a stroke", "stroke = 2")
     formats = [FoldFormat(f) for f in dict.fromkeys(formats)]
     items = _item_names(design, part)
     bounds.FOLD_CELLS.check(bounds.cells(design), allow_large)
@@ -111,7 +120,7 @@ def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat
     folded = fold_design(design)
     state: dict[str, Any] | None = None
     if stroke is not None:
-        folded, state = _compressed(design, folded, stroke, model, allow_large)
+        folded, state = _compressed(design, folded, stroke, model, allow_large, nonlinear)
     tag = "folded" if state is None else f"stroke{stroke:g}mm"
     frame = None if state is None else f"compressed by {stroke:g} mm ({state['model']}, level {state['level']})"
     out = OutputSet(command)

@@ -59,11 +59,12 @@ class NonlinearCurve:
     points: tuple[StrokePoint, ...]
     initial_stiffness: float                 # N/m, the tangent at rest (= the linear K of the same mesh)
     first_bifurcation: float | None          # mm: first stroke with a negative pivot (bracketed below it)
-    limit_point: tuple[float, float] | None  # (stroke mm, force N) where dF/ds first falls to <= 0
+    limit_point: tuple[float, float] | None  # (stroke mm, force N) where dF/ds first crosses zero (interpolated)
     target: float                            # mm asked for
     stopped: str = ""                        # why the solve ended early, if it did
     mesh: dict = field(default_factory=dict)
     seconds: float = 0.0
+    xyz: np.ndarray | None = field(default=None, repr=False)    # node positions at the last converged stroke
 
     @property
     def strokes(self) -> np.ndarray:
@@ -251,14 +252,14 @@ class PathSolver:
             if bif is None and neg > 0:
                 bif = s
             if limit is None and kt <= 0 and len(points) > 1:
-                limit = (points[-2].stroke, points[-2].force)
+                limit = _limit_between(points[-2], points[-1])
             cuts = max(cuts - 1, 0)
             if iters <= 4:
                 ds = min(ds * 1.5, ds_max)
         mesh = {"level": m.level, "nodes": m.n_nodes, "elements": m.n_elements, "dofs": len(self.free)}
         return NonlinearCurve(points=tuple(points), initial_stiffness=k0 * 1000.0, first_bifurcation=bif,
                               limit_point=limit, target=float(stroke), stopped=stopped, mesh=mesh,
-                              seconds=time.perf_counter() - t0)
+                              seconds=time.perf_counter() - t0, xyz=x)
 
     def _newton(self, x, R, K, lu, step: float, scale: float):
         """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state)."""
@@ -287,6 +288,14 @@ class PathSolver:
             du[self.free] = dq
             x1, R1 = self._update(x1, R1, du)
         return False, None
+
+
+def _limit_between(a: StrokePoint, b: StrokePoint) -> tuple[float, float]:
+    """Where dF/ds crosses zero between two points (the tangent taken linear in between): stroke, force."""
+    if a.tangent <= 0:
+        return a.stroke, a.force
+    s = a.stroke + (b.stroke - a.stroke) * a.tangent / (a.tangent - b.tangent)
+    return s, a.force + 0.5 * a.tangent * 1e-3 * (s - a.stroke)
 
 
 def path_solve(spec, level: int, sheet, stroke: float, *, steps: int = 20, contact: bool = False,

@@ -126,13 +126,17 @@ class CompressedState:
 
 
 def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel | None = None,
-                     level: int = 3) -> CompressedState:
+                     level: int = 3, nonlinear: bool = False) -> CompressedState:
     """The spring compressed by ``stroke_mm`` on the fold3d mesh (for exporters: mesh and FOLD frames).
-    A stroke past the linear field's small-rotation range is refused with that range (``max_stroke``)."""
+    A stroke past the linear field's small-rotation range is refused with that range (``max_stroke``);
+    ``nonlinear`` follows the corotational path with ply contact instead (any stroke it can reach; a
+    snap-back on the way is a ``SolveError`` naming the last converged stroke)."""
     if isinstance(stroke_mm, bool) or not isinstance(stroke_mm, (int, float)) or not math.isfinite(stroke_mm) \
             or stroke_mm < 0:
         raise SpecError("stroke", f"= {stroke_mm!r} must be a number of mm >= 0", "stroke = 2")
     model = model or PhysicsModel()
+    if nonlinear:
+        return _compressed_nonlinear(design, float(stroke_mm), model, level)
     coords, force, limit = {}, 0.0, math.inf
     for name, spec in _parts(design).items():
         mesh = build_mesh(spec, level, seam=model.seam)
@@ -149,3 +153,23 @@ def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: Phy
                         f"({limit:.2f} mm: rotations reach {LINEAR_ROTATION_LIMIT} rad)",
                         f"stroke <= {math.floor(limit * 100) / 100:.2f}")
     return CompressedState(stroke=float(stroke_mm), coords=coords, force=force, max_stroke=limit)
+
+
+def _compressed_nonlinear(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel,
+                          level: int) -> CompressedState:
+    from .contact import PlyContact
+    from .nonlinear import PathSolver
+
+    coords, force = {}, 0.0
+    for name, spec in _parts(design).items():
+        mesh = build_mesh(spec, level, seam=model.seam)
+        sheet = sheet_for(spec, model.sheet)
+        if stroke_mm == 0:
+            coords[name] = mesh.xyz[mesh.vertex_node]
+            continue
+        curve = PathSolver(System(mesh, sheet, model.rig), PlyContact(mesh, sheet.thickness)).solve(stroke_mm)
+        assert curve.xyz is not None
+        coords[name] = curve.xyz[mesh.vertex_node]
+        force += float(curve.forces[-1])
+    return CompressedState(stroke=stroke_mm, coords=coords, force=force, max_stroke=stroke_mm,
+                           note=f"nonlinear path of the shell model (corotational, ply contact), level {level}")
