@@ -9,7 +9,10 @@ What is solved and what is not, said plainly:
   so this is an estimate of where a limit point may come, not a path-following
   solve);
 * lock-up and the solid stack are the stack model of ``stiffness.curve``
-  (plies piling up), not a contact solve.
+  (plies piling up), not a contact solve;
+* with ``path=MM`` the curve also carries the geometrically nonlinear path of
+  the mechanics with ply contact (``nonlinear.path_solve``): its limit point,
+  bifurcation and solid rise.
 
 ``compressed_state`` returns the deformed fold3d vertices at a stroke from the
 linear solution; it refuses strokes past the small-rotation range of the
@@ -45,6 +48,7 @@ class PhysicsCurve(ForceStrokeCurve):
     bifurcation_stroke: float = math.inf         # mm, first bifurcation (linearised), inf if not computed/none
     discretisation: tuple = field(default=())    # one dict per layer
     sources: tuple[str, ...] = ()
+    path: Any = None                             # nonlinear.NonlinearCurve when the path was followed
 
     @property
     def usable_stroke(self) -> float:
@@ -55,6 +59,8 @@ class PhysicsCurve(ForceStrokeCurve):
         d.update({"model": self.model, "discretisation": list(self.discretisation),
                   "first_bifurcation_stroke_mm": None if math.isinf(self.bifurcation_stroke)
                   else self.bifurcation_stroke, "sources": list(self.sources)})
+        if self.path is not None:
+            d["path"] = self.path.to_dict()
         return d
 
 
@@ -64,10 +70,23 @@ def _parts(design: ReboSpec | DoubleSpec) -> dict[str, ReboSpec]:
 
 def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel | None = None, *,
                          bifurcation: bool = False, hookean_fraction: float = HOOKEAN_FRACTION,
-                         stack_modulus_MPa: float = STACK_MODULUS_MPA) -> PhysicsCurve:
-    """The force-stroke curve of a single or double spring from the shell model (see module doc)."""
+                         stack_modulus_MPa: float = STACK_MODULUS_MPA, path: float | None = None,
+                         path_level: int = 1) -> PhysicsCurve:
+    """The force-stroke curve of a single or double spring from the shell model (see module doc).
+    ``path`` (mm) also follows the geometrically nonlinear path with ply contact to that stroke, on a
+    mesh of ``path_level`` (``nonlinear.path_solve``; one layer spec: a double is refused)."""
     model = model or PhysicsModel()
     parts = _parts(design)
+    nonlinear = None
+    if path is not None:
+        from .mesh import check_level
+        from .nonlinear import path_solve
+
+        if isinstance(design, DoubleSpec):
+            raise SpecError("path", "follows the path of one layer spec; a concentric pair is two paths",
+                            "part = outer, or the inner layer's spec")
+        level = check_level(path_level)
+        nonlinear = path_solve(design, level, sheet_for(design, model.sheet), float(path), contact=True)
     results = {name: model.solve(spec) for name, spec in parts.items()}
     k = sum(r.stiffness for r in results.values())
     stroke_cr = math.inf
@@ -84,9 +103,13 @@ def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel | No
                "lock-up and solid: stack model (stiffness.curve), not a contact solve"]
     if bifurcation:
         sources.append("end of the Hookean region capped at the first bifurcation (linearised buckling)")
+    if nonlinear is not None:
+        sources.append(f"nonlinear path: corotational shell with ply contact, level {nonlinear.mesh['level']}, "
+                       f"{nonlinear.mesh['dofs']} DOFs, to {nonlinear.reached:.3g} mm"
+                       + (f" ({nonlinear.stopped})" if nonlinear.stopped else ""))
     return PhysicsCurve(stiffness=k, rest_length=specs[0].geometry.rest_length, stack_height=h,
                         solid_stiffness=solid, hookean_fraction=hookean_fraction, model=model.name,
-                        bifurcation_stroke=stroke_cr,
+                        bifurcation_stroke=stroke_cr, path=nonlinear,
                         discretisation=tuple({"part": n, **r.discretisation()} for n, r in results.items()),
                         sources=tuple(sources))
 
@@ -103,12 +126,17 @@ class CompressedState:
 
 
 def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel | None = None,
-                     level: int = 3) -> CompressedState:
-    """The spring compressed by ``stroke_mm`` on the fold3d mesh (for exporters: mesh and FOLD frames)."""
+                     level: int = 3, nonlinear: bool = False) -> CompressedState:
+    """The spring compressed by ``stroke_mm`` on the fold3d mesh (for exporters: mesh and FOLD frames).
+    A stroke past the linear field's small-rotation range is refused with that range (``max_stroke``);
+    ``nonlinear`` follows the corotational path with ply contact instead (any stroke it can reach; a
+    snap-back on the way is a ``SolveError`` naming the last converged stroke)."""
     if isinstance(stroke_mm, bool) or not isinstance(stroke_mm, (int, float)) or not math.isfinite(stroke_mm) \
             or stroke_mm < 0:
         raise SpecError("stroke", f"= {stroke_mm!r} must be a number of mm >= 0", "stroke = 2")
     model = model or PhysicsModel()
+    if nonlinear:
+        return _compressed_nonlinear(design, float(stroke_mm), model, level)
     coords, force, limit = {}, 0.0, math.inf
     for name, spec in _parts(design).items():
         mesh = build_mesh(spec, level, seam=model.seam)
@@ -117,10 +145,31 @@ def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: Phy
         u = (system.T @ lin.u_red).reshape(-1, 6)
         rot = float(np.abs(u[:, 3:]).max())
         limit = min(limit, LINEAR_ROTATION_LIMIT / rot if rot > 0 else math.inf)
-        coords[name] = mesh.xyz[mesh.vertex_node] + stroke_mm * u[mesh.vertex_node, :3]
+        # u is the field of a unit extension (the plate moved +z): compression is its negative
+        coords[name] = mesh.xyz[mesh.vertex_node] - stroke_mm * u[mesh.vertex_node, :3]
         force += lin.stiffness * 1e-3 * stroke_mm
     if stroke_mm > limit:
         raise SpecError("stroke", f"= {stroke_mm:g} mm is past the small-rotation range of the linear model "
                         f"({limit:.2f} mm: rotations reach {LINEAR_ROTATION_LIMIT} rad)",
                         f"stroke <= {math.floor(limit * 100) / 100:.2f}")
     return CompressedState(stroke=float(stroke_mm), coords=coords, force=force, max_stroke=limit)
+
+
+def _compressed_nonlinear(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel,
+                          level: int) -> CompressedState:
+    from .contact import PlyContact
+    from .nonlinear import PathSolver
+
+    coords, force = {}, 0.0
+    for name, spec in _parts(design).items():
+        mesh = build_mesh(spec, level, seam=model.seam)
+        sheet = sheet_for(spec, model.sheet)
+        if stroke_mm == 0:
+            coords[name] = mesh.xyz[mesh.vertex_node]
+            continue
+        curve = PathSolver(System(mesh, sheet, model.rig), PlyContact(mesh, sheet.thickness)).solve(stroke_mm)
+        assert curve.xyz is not None
+        coords[name] = curve.xyz[mesh.vertex_node]
+        force += float(curve.forces[-1])
+    return CompressedState(stroke=stroke_mm, coords=coords, force=force, max_stroke=stroke_mm,
+                           note=f"nonlinear path of the shell model (corotational, ply contact), level {level}")
