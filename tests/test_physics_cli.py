@@ -45,6 +45,17 @@ def test_the_stiffness_job_reports_the_physics_and_writes_its_curve_as_csv():
     assert np.all(np.diff(rows[:, 1]) >= 0)
 
 
+def test_a_pair_names_the_discretisation_of_each_layer_once():
+    from rebo_fold.pattern.presets import preset
+
+    pair = preset("juggler")
+    pair = type(pair)(outer=pair.outer.replace(n_layers=2), inner=pair.inner.replace(n_layers=2))
+    source = jobs.stiffness(pair, model=PhysicsModel(level=1)).report["source"]["discretisation"]
+    outer, inner = source.split("; ")
+    assert outer.startswith("outer: level 1: ") and inner.startswith("inner: level 1: ")
+    assert "discretisation" not in source
+
+
 def test_the_law_keeps_its_report_and_also_writes_a_csv():
     r = jobs.stiffness(SPEC.replace(n_layers=8), csv=True)
     assert "physics" not in r.report and r.report["source"]["discretisation"].startswith("none")

@@ -48,7 +48,9 @@ def _about(model: Any, pred: Any) -> dict[str, str]:
     about = {"model": model.name}
     if hasattr(model, "calibration_text"):
         about["calibration"] = model.calibration_text()
-        about["discretisation"] = "; ".join(n.split(": ", 1)[-1] for n in pred.notes if "discretisation:" in n)
+        # "discretisation: X" for a single layer, "outer: discretisation: X" per layer of a pair
+        about["discretisation"] = "; ".join(n.replace("discretisation: ", "") for n in pred.notes
+                                            if "discretisation:" in n)
         about["rig"] = model.rig.describe()
     else:
         about["calibration"] = getattr(model, "source", "")
