@@ -13,6 +13,7 @@ def plot_png(curves: Sequence[tuple[str, ForceStrokeCurve]], *, title: str = "RE
     """A PNG of one or more force-stroke curves with their regions marked; ``paths`` adds computed
     force-stroke paths (label, strokes mm, forces N), e.g. the physics model's nonlinear solve."""
     import io
+    import textwrap
 
     import matplotlib
     matplotlib.use("Agg")
@@ -38,7 +39,8 @@ def plot_png(curves: Sequence[tuple[str, ForceStrokeCurve]], *, title: str = "RE
     ax.set_xlim(0, first.solid_stroke * 1.02)
     ax.set_xlabel("stroke (mm)")
     ax.set_ylabel("force (N)")
-    ax.set_title(title, fontsize=10)
+    # a model's name and discretisation can be long: wrap them to the figure's width
+    ax.set_title("\n".join(textwrap.fill(line, 84) for line in title.splitlines()), fontsize=9)
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(alpha=0.3)
     fig.tight_layout()

@@ -143,7 +143,11 @@ def fold(design: Design, *, part: Part = Part.BOTH, formats: Sequence[FoldFormat
                 out.add(f"{stem}-{name}-solid.{fmt}", render(body, fmt), format=fmt.value,
                         profile="solid-caps" if caps else "solid", **meta, **file_meta(fmt))
         if preview:
-            out.add(f"{stem}-{name}-{tag}.png", render(obj, "png3d"), format="png", profile="preview",
+            first = obj.layers[0].spec
+            title = None if state is None else (
+                f"{obj.part}: n={first.n_sides}, {first.n_layers} layers, compressed by {stroke:g} mm "
+                f"to {state['length_mm']:g} mm at {state['force_N']:.2f} N ({state['model']})")
+            out.add(f"{stem}-{name}-{tag}.png", render(obj, "png3d", title=title), format="png", profile="preview",
                     **meta, units=None)
         report[name] = measurements(obj, body)
     out.extra["printed_side"] = PRINTED_SIDE_NOTE
