@@ -199,6 +199,7 @@ def test_the_server_lists_the_physics_model_and_answers_with_the_jobs_facts():
         models = client.get("/api/models").json()
         row = next(m for m in models["models"] if m["key"] == "physics")
         assert row["kind"] == "physics" and row["calibration"]["version"] == 1 and models["default"] == "paper"
+        assert row["live"] is False and all(m["live"] for m in models["models"] if m["key"] != "physics")
         reply = client.post("/api/stiffness", json={"cone_angle_deg": 35, "tuck_mm": 6, "n_layers": 2,
                                                     "model": "physics"})
         assert reply.status_code == 200, reply.text

@@ -189,6 +189,34 @@ def test_the_zip_bundle_shows_busy_and_is_the_cli_zip(watched, tmp_path, monkeyp
     assert manifest["units"]["length"] == "mm"
 
 
+def test_a_slow_model_is_solved_when_asked_for_and_not_on_every_change(watched):
+    from rebo_fold import jobs
+    from rebo_fold.pattern.presets import preset
+    from rebo_fold.stiffness.physics.model import PhysicsModel
+
+    page = watched.page
+    bodies: list[str] = []
+    page.on("request", lambda r: bodies.append(r.post_data or "") if "/api/stiffness" in r.url else None)
+    single_layer(page)                                      # specimen-35: the law answers at once
+    physics = page.locator('#stiffness [data-model="physics"]')
+    assert physics.locator("[data-solve]").count() == 1 and physics.locator("[data-stiffness]").count() == 0
+    assert not any('"physics"' in b for b in bodies)        # nobody asked: no solve of seconds
+    physics.locator("[data-solve]").click()
+    page.wait_for_timeout(50)
+    designer.wait_idle(page)
+    shown = float(physics.locator("[data-stiffness]").get_attribute("data-stiffness"))
+    expected = jobs.stiffness(preset("specimen-35"), model=PhysicsModel()).report["prediction"]
+    assert shown == pytest.approx(expected["stiffness_N_per_m"], rel=1e-9)
+    assert stiffness_of(page) == pytest.approx(16.0571 * 35 - 43.7143, abs=0.05)    # the law's block stays
+    asked = len(bodies)
+    page.fill("#f-shared-cone_angle_deg", "33")             # a new design: the old answer is not shown for it
+    page.wait_for_timeout(50)
+    designer.wait_idle(page)
+    assert physics.locator("[data-solve]").count() == 1 and physics.locator("[data-stiffness]").count() == 0
+    assert not any('"physics"' in b for b in bodies[asked:])
+    assert watched.console_errors() == []
+
+
 def test_the_folded_spring_rotates_without_console_errors(watched):
     page = watched.page
     eye = "() => ({...document.getElementById('fold3d')._fullLayout.scene.camera.eye})"

@@ -106,7 +106,8 @@ def presets() -> JSONResponse:
 def models() -> JSONResponse:
     from ..stiffness.registry import DEFAULT_MODEL, MODELS, get_model
 
-    rows = [{"key": m.key, "summary": m.summary, **json_ready(get_model(m.key).describe())} for m in MODELS]
+    rows = [{"key": m.key, "summary": m.summary, "live": m.live, **json_ready(get_model(m.key).describe())}
+            for m in MODELS]
     return JSONResponse({"default": DEFAULT_MODEL, "models": rows})
 
 

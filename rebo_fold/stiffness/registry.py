@@ -21,6 +21,8 @@ class ModelEntry:
     key: str            # what a request names, e.g. "paper"
     summary: str        # one line for a menu
     target: str         # "package.module:ATTRIBUTE" holding a StiffnessModel
+    live: bool = True   # fast enough (milliseconds) to answer every change a designer makes; a model of
+                        # seconds (a physics solve) is computed when asked for
 
 
 MODELS: tuple[ModelEntry, ...] = (
@@ -28,7 +30,7 @@ MODELS: tuple[ModelEntry, ...] = (
                "rebo_fold.stiffness.model:PAPER_LAW"),
     ModelEntry("physics", "the shell model of the folded sheet (any sides, size, layer height, cone angle and "
                "sheet; calibrated crease constants, converged mesh estimate)",
-               "rebo_fold.stiffness.physics.model:DEFAULT_MODEL"),
+               "rebo_fold.stiffness.physics.model:DEFAULT_MODEL", live=False),
 )
 
 DEFAULT_MODEL = "paper"

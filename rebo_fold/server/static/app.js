@@ -7,7 +7,7 @@ const BUSY_AFTER_MS = 100;    // show "working" only for what takes longer than 
 const PART_COLOURS = { single: "#4f83c2", outer: "#4f83c2", inner: "#e08a3c" };
 
 const state = { fields: [], presets: {}, presetRows: [], models: [], generation: 0, pending: 0, busyTimer: null,
-                kind: "single", scheduled: false };
+                kind: "single", scheduled: false, stiffness: null };
 const $ = (sel) => document.querySelector(sel);
 
 // ------------------------------------------------------------------ talking to the API
@@ -294,6 +294,11 @@ function showMesh(mesh) {
 
 function showStiffness(answers) {
   const blocks = answers.map(({ model, reply, problem }) => {
+    if (!reply && !problem) {               // a model of seconds: solved when asked for, not on every change
+      return `<div class="model" data-model="${model.key}"><b>${model.name}</b>
+        <div><button type="button" data-solve="${model.key}">Solve with this model</button>
+        <span class="note">takes seconds: ${model.summary}</span></div></div>`;
+    }
     if (problem) return `<div class="model" data-model="${model.key}"><b>${model.name}</b><div class="refused">${problem.text}</div></div>`;
     const p = reply.report.prediction, c = reply.report.curve;
     const layers = Object.entries(p.layers);
@@ -306,6 +311,7 @@ function showStiffness(answers) {
       ${fmt(c.stored_energy_J, 3)} J · buckling margin ${fmt(p.buckling_margin_deg, 1)}°</div>${flags}</div>`;
   });
   $("#stiffness").innerHTML = blocks.join("");
+  document.querySelectorAll("#stiffness [data-solve]").forEach((b) => b.addEventListener("click", () => solve(b)));
   const good = answers.filter((a) => a.reply);
   if (!good.length) return;                        // keep the last curve rather than an empty plot
   const traces = good.map(({ model, reply }) => ({
@@ -323,6 +329,26 @@ function showStiffness(answers) {
     annotations: [{ x: usable[0].usable_stroke_mm, y: top, text: "usable stroke", showarrow: false,
                     xanchor: "right", yanchor: "top" }],
   }, { displaylogo: false, responsive: true });
+}
+
+// ------------------------------------------------------------------ stiffness models
+
+function stiffnessOf(design, model) {
+  return apiJson("/api/stiffness", { ...design, model: model.key })
+    .then((reply) => ({ model, reply }), (err) => ({ model, problem: err.problem || { text: String(err) } }));
+}
+
+// the button of a slow model: solve it for the design on show, busy until it answers
+async function solve(button) {
+  const generation = state.generation, shown = state.stiffness;
+  button.disabled = true;
+  await panel("stiffness-panel", generation, async (current) => {
+    const model = state.models.find((m) => m.key === button.dataset.solve);
+    const answer = await stiffnessOf(shown.design, model);
+    if (!current()) return;
+    shown.answers = shown.answers.map((a) => (a.model.key === model.key ? answer : a));
+    showStiffness(shown.answers);
+  });
 }
 
 // ------------------------------------------------------------------ one update
@@ -361,9 +387,10 @@ async function update() {
     }),
     panel("stiffness-panel", generation, async (current) => {
       const answers = await Promise.all(state.models.map((model) =>
-        apiJson("/api/stiffness", { ...design, model: model.key })
-          .then((reply) => ({ model, reply }), (err) => ({ model, problem: err.problem || { text: String(err) } }))));
-      if (current()) showStiffness(answers);
+        model.live ? stiffnessOf(design, model) : Promise.resolve({ model })));
+      if (!current()) return;
+      state.stiffness = { design, answers };
+      showStiffness(answers);
     }),
   ];
   // a refused design is reported once, by the status line; the other panels keep their last picture
