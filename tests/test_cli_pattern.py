@@ -92,7 +92,7 @@ def test_work_beyond_the_bounds_is_refused_before_any_work(tmp_path):
 def test_allow_large_lifts_the_bound(tmp_path, monkeypatch):
     from rebo_fold.jobs import bounds
 
-    small = bounds.Bound("pattern cells", 10, "a test", "n_layers", "use fewer --layers")
+    small = bounds.Bound("pattern cells", 10, "a test", "n_layers", "use fewer --layers", "use fewer n_layers")
     monkeypatch.setattr(bounds, "PATTERN_CELLS", small)
     args = ["pattern", "--format", "dxf", "--out"]
     res = runner.invoke(app, [*args, str(tmp_path / "a")])

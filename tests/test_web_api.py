@@ -278,7 +278,11 @@ def test_an_infeasible_spec_names_the_bound_and_a_feasible_value(client):
 def test_absurd_work_is_refused_with_its_bound(client, job, body, bound):
     reply = client.post(f"/api/{job}", json=body)
     assert reply.status_code == 422, reply.text[:300]
-    assert bound in reply.json()["message"]
+    found = reply.json()
+    assert bound in found["message"]
+    if bound:                   # the server never lifts a bound: its words name fields and no --allow-large
+        assert "--" not in found["text"] and "allow" not in found["text"]
+        assert "or pass --allow-large to run it anyway" in found["cli_text"]
 
 
 RAW_BAD = [

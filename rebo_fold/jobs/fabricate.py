@@ -85,7 +85,7 @@ def check_work(project: Any, allow_large: bool = False) -> None:
     perforation = project.machine.perforation
     if perforation is not None:
         dashes = sum(bounds.perforation_dashes(design, perforation) * n for design, n in _springs(project))
-        bounds.PERFORATION_DASHES.check(dashes, allow_large, "--perforate 2/1")
+        bounds.PERFORATION_DASHES.check(dashes, allow_large, "perforation = 2/1")
     out = project.output
     if "tiled" in out.formats:
         used = {p.material for p in project.parts}

@@ -63,7 +63,7 @@ def pattern(design: Design, *, part: Part = Part.BOTH, formats: Sequence[Pattern
     bounds.PATTERN_CELLS.check(sum(bounds.cells(s) for s in specs.values()), allow_large)
     if formats != [PatternFormat.FOLD] and options is not None:
         bounds.PERFORATION_DASHES.check(sum(bounds.perforation_dashes(s, options.perforation)
-                                            for s in specs.values()), allow_large, "--perforate 2/1")
+                                            for s in specs.values()), allow_large, "perforation = 2/1")
     prof = get_profile(profile)
     if progress:
         progress(f"rendering {len(specs)} part(s) as {','.join(formats)}")

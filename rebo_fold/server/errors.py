@@ -71,10 +71,16 @@ def cli_words(exc: SpecError, command: str | None) -> str:
 
 
 def spec_error_body(exc: SpecError, command: str | None = None) -> dict[str, Any]:
+    from ..jobs.bounds import WorkTooLarge
+
     message = str(exc)[len(exc.parameter) + 2:]
     if exc.feasible:
         message = message[: -len(f"; try {exc.feasible}")]
-    found = {**body(exc.parameter, message, exc.feasible), "text": str(exc), "cli_text": cli_words(exc, command)}
+    text = str(exc)
+    if isinstance(exc, WorkTooLarge):          # in field names, and nothing about --allow-large: never lifted here
+        message = exc.field_message
+        text = f"{exc.parameter}: {message}" + (f"; try {exc.feasible}" if exc.feasible else "")
+    found = {**body(exc.parameter, message, exc.feasible), "text": text, "cli_text": cli_words(exc, command)}
     return {**found, "errors": [found]}
 
 
