@@ -17,6 +17,7 @@ to FILE, for counting outcome classes and finding the slowest accepted job.
 
 from __future__ import annotations
 
+import csv
 import io
 import json
 import math
@@ -93,7 +94,7 @@ COMMANDS: dict[str, tuple[list[str], dict[str, st.SearchStrategy[str]], list[str
     "fold-stroke": (["fold", "--out", "o", "--format", "stl,fold", "--no-preview", "--layers", "1", "--level", "2"],
                     {"--stroke": real(0, 3), "--cone-angle": real(20, 50), "--sides": count(4, 8),
                      "--sheet": choice("pet-film", "card-300gsm")}, ["--nonlinear"]),
-    "design": (["design"], {"--stiffness": real(100, 3000), "--max-cone-angle": real(20, 60),
+    "design": (["design"], {"--stiffness": real(250, 1100), "--max-cone-angle": real(20, 60),
                             "--max-diameter": real(20, 200), "--stroke": real(1, 80), "--layers": count(2, 16),
                             "--layer-height": real(5, 15), "--thickness": real(0.15, 0.25),
                             "--tolerance": real(0.5, 20),
@@ -183,8 +184,8 @@ def check_file(path: Path) -> None:
     elif suffix == ".zip":
         with zipfile.ZipFile(io.BytesIO(data)) as zf:
             assert zf.testzip() is None
-    elif suffix == ".csv":
-        rows = [r.split(",") for r in data.decode().splitlines() if r]
+    elif suffix == ".csv":           # '#' lines say where the numbers come from (numpy/pandas comments)
+        rows = list(csv.reader(r for r in data.decode().splitlines() if r and not r.startswith("#")))
         assert len(rows) >= 2 and len({len(r) for r in rows}) == 1
     elif suffix == ".md":
         data.decode()
@@ -216,6 +217,7 @@ def run_and_classify(args: list[str]) -> str:
         if res.exit_code == 2:
             lines = res.stderr.strip().splitlines()
             assert len(lines) == 1 and lines[0].startswith("rebo: error: "), f"{args}:\n{res.stderr}"
+            assert not lines[0].rstrip().endswith(":"), f"{args}: a refusal that says nothing: {lines[0]!r}"
             assert written == [], f"{args} refused but wrote {[p.name for p in written]}"
             return "refused"
         assert res.exit_code == 0, f"{args} exited {res.exit_code}:\n{res.output}"

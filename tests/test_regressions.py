@@ -93,3 +93,14 @@ def test_refusals_name_the_flag_and_help_shows_switches_as_switches():
     help_text = CliRunner().invoke(app, ["pattern", "--help"]).output
     force = next(line for line in help_text.splitlines() if "--force" in line)
     assert "<bool>" not in force and "Overwrite" in force
+
+
+@pytest.mark.parametrize("args,line", [
+    (["design"], "rebo: error: --stiffness: is required; try --stiffness 1000"),
+    (["trajectory"], "rebo: error: KIND: is required; try rebo trajectory circle"),
+])
+def test_a_required_input_left_out_is_named_with_what_to_type(args, line):
+    # the long property run found `rebo design` without --stiffness printing "rebo: error: --stiffness: "
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 2 and res.stderr.strip() == line
+    assert run_and_classify(args) == "refused"

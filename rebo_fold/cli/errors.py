@@ -54,12 +54,21 @@ def in_flag_terms(exc: SpecError, command: Any) -> SpecError:
     return SpecError(shown, text, feasible)
 
 
+# what to type for a required option or argument a user left out
+REQUIRED_EXAMPLES = {"--stiffness": "--stiffness 1000", "KIND": "rebo trajectory circle"}
+
+
 def bad_parameter(exc: Any) -> str:
     """``--kind: 'triple' is not one of 'single', 'double', 'both'`` (the flag, then what is wrong)."""
     param = exc.param
     names = getattr(param, "opts", None) or []
     hint = names[0] if names else (exc.param_hint if isinstance(exc.param_hint, str) else
                                    param.human_readable_name if param is not None else "value")
+    if getattr(param, "param_type_name", "") == "argument":
+        hint = str(param.name).upper()                       # KIND, as the usage line shows it
+    if not exc.message:                                      # a required option or argument left out
+        example = REQUIRED_EXAMPLES.get(hint)
+        return f"{hint}: is required" + (f"; try {example}" if example else " (see the command's --help)")
     message = str(exc.message).removeprefix("Value error, ").rstrip(".")
     return f"{hint}: {message}"
 
