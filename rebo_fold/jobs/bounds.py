@@ -45,27 +45,25 @@ class Bound:
 PATTERN_CELLS = Bound("pattern cells (sides x layers, summed over the parts)", 20000, "about 9 s and 34 MB",
                       "n_layers", "use fewer --layers or --sides", "use fewer n_layers or n_sides")
 PERFORATION_DASHES = Bound("perforation dashes", 300000, "about 13 s and 41 MB", "perforation",
-                           "use longer --perforate cuts and bridges",
-                                "use longer perforation_mm cuts and bridges")
+                           "use longer --perforate cuts and bridges", "use longer perforation_mm cuts and bridges")
 FOLD_CELLS = Bound("folded cells (sides x layers, summed over the parts)", 5000, "about 15 s", "n_layers",
                    "use fewer --layers or --sides", "use fewer n_layers or n_sides")
 # the cutter's sheets: a tiled page takes about 0.1 s; nesting thousands of copies takes long too
 TILED_PAGES = Bound("tiled PDF pages (per sheet of each material)", 150, "about 16 s", "formats",
                     "use a smaller --bed or larger --paper, or leave tiled out of --format",
-                     "use a smaller bed or larger paper, or leave tiled out of formats")
+                    "use a smaller bed or larger paper, or leave tiled out of formats")
 BUILD_PARTS = Bound("part copies to nest", 1000, "about 20 s", "count", "use a lower --count", "use a lower count")
 # the juggler: bounces, the workspace mesh and trajectory samples (a CSV row is about 105 bytes)
 JUGGLE_BOUNCES = Bound("bounces", 10000, "about 10 s", "bounces", "use fewer --bounces", "use fewer bounces")
 WORKSPACE_CELLS = Bound("workspace mesh cells (6 faces x resolution^2)", 6 * 200 ** 2, "about 3 s and 34 MB",
-                        "mesh_resolution", "use a lower --mesh-resolution",
-                          "use a lower mesh_resolution")
+                        "mesh_resolution", "use a lower --mesh-resolution", "use a lower mesh_resolution")
 TRAJECTORY_SAMPLES = Bound("trajectory samples (duration x rate)", 200000, "about 1 s and 21 MB of CSV",
-                           "rate", "use a lower --rate, --cycles or --period",
-                             "use a lower rate, cycles or period")
+                           "rate", "use a lower --rate, --cycles or --period", "use a lower rate, cycles or period")
 
 
 # the physics shell model: DOFs of every mesh a request solves (levels x layers of the design); the
-# 8-layer specimen at level 6 is 160,000 DOFs
+# 8-layer specimen at level 6 is 158,472 DOFs, 7.5 s condensed and 15 s direct (benchmarks/bench_physics.py),
+# so the cost at the limit is scaled from there, not measured
 PHYSICS_DOFS = Bound("shell-model DOFs (mesh nodes x 6, summed over the levels and layers solved)", 400000,
                      "about 30 s", "level", "use a lower --level, fewer --layers or --sides",
                      "use a lower level, fewer n_layers or n_sides")
