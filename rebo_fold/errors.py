@@ -17,3 +17,8 @@ class SpecError(ValueError):
         if feasible:
             text += f"; try {feasible}"
         super().__init__(text)
+
+
+def brief(x: float) -> str:
+    """A number as a refusal shows it: four significant figures (``0.3``, ``16.5``, ``1.2e+04``)."""
+    return f"{x:.4g}"

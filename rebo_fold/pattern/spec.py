@@ -20,7 +20,7 @@ from enum import StrEnum
 from functools import cached_property
 from typing import Any
 
-from ..errors import SpecError
+from ..errors import SpecError, brief
 from ..validate import number, whole
 from . import geometry as g
 
@@ -46,10 +46,6 @@ class ThetaRule(StrEnum):
 
     EXACT = "exact"   # 2 atan(tan(pi/n) cos beta): the fold is an exact isometry
     PAPER = "paper"   # 2 pi cos(beta) / n: the paper's circular-cone limit
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.4g}"
 
 
 @dataclass(frozen=True)
@@ -115,25 +111,25 @@ class ReboSpec:
             raise SpecError("theta_rule", f"must be 'exact' or 'paper', got {self.theta_rule!r}",
                             "theta_rule = exact") from None
         if 0.0 < self.tuck < MIN_FEATURE:
-            raise SpecError("tuck", f"= {_fmt(self.tuck)} mm is narrower than the finest cut ({MIN_FEATURE:g} mm)",
+            raise SpecError("tuck", f"= {brief(self.tuck)} mm is narrower than the finest cut ({MIN_FEATURE:g} mm)",
                             f"tuck = 0 or tuck >= {MIN_FEATURE:g}")
         if self.tuck > self.base_side:
             # Fins lie in their face's plane outside the corner, so they never overlap at rest
             # (fold3d's self-contact test checks it up to this bound); beyond it the spring is
             # more fin than face, a size we treat as a typo rather than a design.
-            raise SpecError("tuck", f"= {_fmt(self.tuck)} mm exceeds base_side {_fmt(self.base_side)} mm: "
+            raise SpecError("tuck", f"= {brief(self.tuck)} mm exceeds base_side {brief(self.base_side)} mm: "
                             "the fins would be wider than the faces they hang from",
-                            f"tuck <= {_fmt(self.base_side)}")
+                            f"tuck <= {brief(self.base_side)}")
         self._check_folds()
         geo = self.geometry
         narrowest, limit = LIMITS["glue_tab"][0], geo.glue_tab_limit
         if limit < narrowest:
             raise SpecError("glue_tab", f"has no room: a tab that crosses no diagonal crease can be at most "
-                            f"{_fmt(limit)} mm wide, under the {_fmt(narrowest)} mm that holds tape",
-                            f"base_side >= {_fmt(self.base_side + narrowest - limit)}")
+                            f"{brief(limit)} mm wide, under the {brief(narrowest)} mm that holds tape",
+                            f"base_side >= {brief(self.base_side + narrowest - limit)}")
         if self.glue_tab > limit:
-            raise SpecError("glue_tab", f"= {_fmt(self.glue_tab)} mm must be in [{_fmt(narrowest)}, {_fmt(limit)}] "
-                            "so that no diagonal crease crosses the tab", f"glue_tab = {_fmt(min(6.0, limit))}")
+            raise SpecError("glue_tab", f"= {brief(self.glue_tab)} mm must be in [{brief(narrowest)}, {brief(limit)}] "
+                            "so that no diagonal crease crosses the tab", f"glue_tab = {brief(min(6.0, limit))}")
 
     @property
     def min_small_side(self) -> float:
@@ -154,9 +150,9 @@ class ReboSpec:
         dz_max = (a - need) * math.tan(beta) / math.tan(math.pi / n)
         raise SpecError(
             "cone_angle",
-            f"= {_fmt(self.cone_angle)} deg leaves a smaller polygon side of {small:.3f} mm "
-            f"(must be > {_fmt(need)} mm, two sheet thicknesses) for base_side {_fmt(a)} mm, "
-            f"layer_height {_fmt(dz)} mm, n_sides {n}",
+            f"= {brief(self.cone_angle)} deg leaves a smaller polygon side of {small:.3f} mm "
+            f"(must be > {brief(need)} mm, two sheet thicknesses) for base_side {brief(a)} mm, "
+            f"layer_height {brief(dz)} mm, n_sides {n}",
             f"cone_angle >= {math.ceil(beta_min * 10) / 10:.1f}, or base_side >= {math.ceil(a_min * 10) / 10:.1f}"
             f", or layer_height <= {math.floor(dz_max * 10) / 10:.1f}",
         )
@@ -164,7 +160,7 @@ class ReboSpec:
     def warnings(self) -> list[str]:
         out = []
         if self.cone_angle > BUCKLING_WARN_DEG:
-            out.append(f"cone_angle {_fmt(self.cone_angle)} deg is above {BUCKLING_WARN_DEG:g} deg: "
+            out.append(f"cone_angle {brief(self.cone_angle)} deg is above {BUCKLING_WARN_DEG:g} deg: "
                        "the paper reports a risk of irreversible buckling")
         return out
 
@@ -184,7 +180,7 @@ class ReboSpec:
         )
 
     def describe(self) -> str:
-        return (f"REBO n_sides={self.n_sides} n_layers={self.n_layers} layer_height={_fmt(self.layer_height)}mm "
-                f"cone_angle={_fmt(self.cone_angle)}deg base_side={_fmt(self.base_side)}mm "
-                f"tuck={_fmt(self.tuck)}mm theta_rule={self.theta_rule.value}")
+        return (f"REBO n_sides={self.n_sides} n_layers={self.n_layers} layer_height={brief(self.layer_height)}mm "
+                f"cone_angle={brief(self.cone_angle)}deg base_side={brief(self.base_side)}mm "
+                f"tuck={brief(self.tuck)}mm theta_rule={self.theta_rule.value}")
 

@@ -46,7 +46,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..errors import SpecError
+from ..errors import SpecError, brief
 from ..pattern.spec import BUCKLING_WARN_DEG, ReboSpec
 from ..tolerances import TOL
 
@@ -60,10 +60,6 @@ SPECIMEN_MATERIAL = "8 mil (0.2 mm) polyester-coated synthetic paper, seams glue
 EXACT_TOL = 0.02      # relative departure still counted as the fitted geometry
 FLAG_TOL = 0.10       # relative departure that is predicted, but flagged
 THICKNESS_FLAG_TOL = 0.05   # narrower: a bending-dominated sheet's K goes roughly as thickness^3
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.4g}"
 
 
 @dataclass(frozen=True)
@@ -136,9 +132,9 @@ class Domain:
         lo, hi = self.beta_range
         if not lo - TOL.bound <= spec.cone_angle <= hi + TOL.bound:
             near = min(max(spec.cone_angle, lo), hi)
-            raise SpecError("cone_angle", f"= {_fmt(spec.cone_angle)} deg is outside the range "
-                            f"[{_fmt(lo)}, {_fmt(hi)}] deg that model '{model_name}' was measured on "
-                            "(no silent extrapolation)", f"cone_angle = {_fmt(near)}")
+            raise SpecError("cone_angle", f"= {brief(spec.cone_angle)} deg is outside the range "
+                            f"[{brief(lo)}, {brief(hi)}] deg that model '{model_name}' was measured on "
+                            "(no silent extrapolation)", f"cone_angle = {brief(near)}")
         flags = []
         for band in self.bands:
             value = float(getattr(spec, band.parameter))
@@ -146,14 +142,14 @@ class Domain:
             if status == REFUSED:
                 lo_f, hi_f = band.flag
                 near = min(max(value, lo_f), hi_f)
-                raise SpecError(band.parameter, f"= {_fmt(value)} is outside [{_fmt(lo_f)}, {_fmt(hi_f)}], "
+                raise SpecError(band.parameter, f"= {brief(value)} is outside [{brief(lo_f)}, {brief(hi_f)}], "
                                 f"where model '{model_name}' can be used ({band.why})",
-                                f"{band.parameter} = {_fmt(near)}, or a calibration for this geometry")
+                                f"{band.parameter} = {brief(near)}, or a calibration for this geometry")
             if status == FLAGGED:
                 why = band.why
                 if band.parameter == "thickness":
                     why += f" (if bending dominates, K ~ t^3: {((value / band.reference) ** 3 - 1) * 100:+.0f} %)"
-                flags.append(f"{band.parameter} = {_fmt(value)} (measured: {_fmt(band.reference)}): {why}")
+                flags.append(f"{band.parameter} = {brief(value)} (measured: {brief(band.reference)}): {why}")
         return tuple(flags)
 
 

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ...errors import SpecError
+from ...errors import SpecError, brief
 
 # Bounds outside which a value is a typo or not a thin elastic sheet.
 BOUNDS = {
@@ -42,10 +42,6 @@ BOUNDS = {
     "crease_factor": (1e-4, 100.0),
     "density": (1.0, 25_000.0),
 }
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.4g}"
 
 
 @dataclass(frozen=True)
@@ -66,15 +62,15 @@ class Sheet:
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise SpecError(f"sheet.{key}", f"must be a finite number, got {value!r}",
-                                f"{key} = {_fmt(min(max(1.0, lo), hi))}")
+                                f"{key} = {brief(min(max(1.0, lo), hi))}")
             if not lo <= value <= hi:
-                raise SpecError(f"sheet.{key}", f"= {_fmt(value)} is outside [{_fmt(lo)}, {_fmt(hi)}] "
-                                "for a thin elastic sheet", f"{key} = {_fmt(min(max(value, lo), hi))}")
+                raise SpecError(f"sheet.{key}", f"= {brief(value)} is outside [{brief(lo)}, {brief(hi)}] "
+                                "for a thin elastic sheet", f"{key} = {brief(min(max(value, lo), hi))}")
             object.__setattr__(self, key, float(value))
         if self.crease_width < self.thickness / 10:
-            raise SpecError("sheet.crease_width", f"= {_fmt(self.crease_width)} mm is below a tenth of the "
-                            f"thickness {_fmt(self.thickness)} mm: no sheet folds that tightly",
-                            f"crease_width >= {_fmt(self.thickness / 10)}")
+            raise SpecError("sheet.crease_width", f"= {brief(self.crease_width)} mm is below a tenth of the "
+                            f"thickness {brief(self.thickness)} mm: no sheet folds that tightly",
+                            f"crease_width >= {brief(self.thickness / 10)}")
 
     # -- derived ------------------------------------------------------------
     @property
