@@ -40,9 +40,6 @@ class StiffnessValues:
     springs: int
 
 
-LAW_DISCRETISATION = "none (a fitted law)"
-
-
 def _about(model: Any, pred: Any) -> dict[str, str]:
     """What every output of the stiffness job says of its source: model, calibration, discretisation."""
     about = {"model": model.name}
@@ -54,7 +51,7 @@ def _about(model: Any, pred: Any) -> dict[str, str]:
         about["rig"] = model.rig.describe()
     else:
         about["calibration"] = getattr(model, "source", "")
-        about["discretisation"] = LAW_DISCRETISATION
+        about["discretisation"] = "none (a fitted law)"
     about["units"] = "stroke mm, force N, stiffness N/m, energy J"
     return about
 
@@ -121,7 +118,7 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
 
         label = "double" if isinstance(design, DoubleSpec) else "single"
         # the second line says where the number comes from: the mesh of a model, the data of a law
-        source = about["calibration"] if about["discretisation"] == LAW_DISCRETISATION else about["discretisation"]
+        source = about["discretisation"] if hasattr(model, "calibration_text") else about["calibration"]
         title = f"{model.name}: {pred.stiffness:.0f} N/m\n{source}"
         nonlinear = getattr(curve, "path", None)
         paths = [] if nonlinear is None else [(f"nonlinear path, level {nonlinear.mesh['level']}",
