@@ -57,12 +57,12 @@ def _manifold_mesh(solid, kind: str) -> trimesh.Trimesh:
 
 def plate_solid(plate: PlateLayout, z0: float):
     """The cut plate extruded from z0 by its thickness (manifold3d)."""
-    from manifold3d import CrossSection, FillRule, Manifold
+    from manifold3d import CrossSection, Manifold
     from shapely.geometry.polygon import orient
 
     poly = orient(plate.polygon, 1.0)
     rings = [np.asarray(poly.exterior.coords)[:-1]] + [np.asarray(r.coords)[:-1] for r in poly.interiors]
-    section = CrossSection(rings, FillRule.EvenOdd)
+    section = CrossSection(rings)      # oriented rings: the positive fill rule (manifold3d 3 and 4) holes the holes
     return Manifold.extrude(section, plate.thickness).translate((0.0, 0.0, z0))
 
 

@@ -50,6 +50,30 @@ def union(parts: list[manifold3d.Manifold]) -> manifold3d.Manifold:
     return manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
 
 
+def _from_pieces(pieces: list[tuple[np.ndarray, np.ndarray]]) -> manifold3d.Manifold:
+    """One manifold from disjoint closed meshes (vertices, triangles), side by side in one mesh."""
+    offsets = np.cumsum([0] + [len(v) for v, _ in pieces[:-1]])
+    tris = np.concatenate([np.asarray(f, dtype=np.uint64) + np.uint64(off) for (_, f), off in zip(pieces, offsets)])
+    return _manifold(np.concatenate([v for v, _ in pieces]), tris)
+
+
+def compose(parts: list[manifold3d.Manifold]) -> manifold3d.Manifold:
+    """Disjoint solids as one manifold, without a boolean (manifold3d 3's ``Manifold.compose``,
+    which 4 dropped; this works on both)."""
+    if len(parts) == 1:
+        return parts[0]
+    meshes = [p.to_mesh64() for p in parts]
+    return _from_pieces([(np.asarray(m.vert_properties)[:, :3], np.asarray(m.tri_verts)) for m in meshes])
+
+
+def _fails() -> tuple[type[BaseException], ...]:
+    """What manifold3d raises for a mesh it cannot take (4 raises; 3 returns an error status)."""
+    import manifold3d
+
+    error = getattr(manifold3d, "ManifoldError", None)
+    return (error,) if isinstance(error, type) else ()
+
+
 def _colour_classes(prisms: list[tuple[np.ndarray, np.ndarray]]) -> list[list[int]]:
     """Split prisms into classes whose members are far apart (greedy colouring of the
     bounding-sphere overlap graph): a class can be composed without any boolean."""
@@ -71,14 +95,6 @@ def _colour_classes(prisms: list[tuple[np.ndarray, np.ndarray]]) -> list[list[in
             c += 1
         colour[i] = c
     return [np.flatnonzero(colour == c).tolist() for c in range(colour.max() + 1)]
-
-
-def _compose(prisms: list[tuple[np.ndarray, np.ndarray]], members: list[int]) -> manifold3d.Manifold:
-    """One manifold from disjoint prisms, built as a single mesh (no boolean needed)."""
-    verts = np.concatenate([prisms[i][0] for i in members])
-    offsets = np.cumsum([0] + [len(prisms[i][0]) for i in members[:-1]])
-    tris = np.concatenate([prisms[i][1] + np.uint64(off) for i, off in zip(members, offsets)])
-    return _manifold(verts, tris)
 
 
 _SHEETS: weakref.WeakKeyDictionary[FoldedRebo, manifold3d.Manifold] = weakref.WeakKeyDictionary()
@@ -104,14 +120,13 @@ SLIVER_VOLUME = 1e-9      # bodies smaller than this share of the solid are roun
 
 def _drop_slivers(solid: manifold3d.Manifold) -> manifold3d.Manifold:
     """Remove zero-volume shells that a union can leave where strip tips nearly meet."""
-    import manifold3d
 
     bodies = solid.decompose()
     if len(bodies) < 2:
         return solid
     total = solid.volume()
     kept = [b for b in bodies if b.volume() > SLIVER_VOLUME * total]
-    return manifold3d.Manifold.compose(kept) if len(kept) != len(bodies) else solid
+    return compose(kept) if len(kept) != len(bodies) else solid
 
 
 def sheet_solid(folded: FoldedRebo) -> manifold3d.Manifold:
@@ -123,10 +138,14 @@ def sheet_solid(folded: FoldedRebo) -> manifold3d.Manifold:
     """
     if folded in _SHEETS:
         return _SHEETS[folded]
-    solid = _drop_slivers(union([_manifold(v, f) for v, f in sheet_pieces(folded)]))
-    if solid.status().name != "NoError" or len(solid.decompose()) != 1 or not _float32_safe(solid):
+    try:
+        solid = _drop_slivers(union([_manifold(v, f) for v, f in sheet_pieces(folded)]))
+        fast_ok = solid.status().name == "NoError" and len(solid.decompose()) == 1 and _float32_safe(solid)
+    except _fails():
+        fast_ok = False
+    if not fast_ok:
         prisms = face_prisms(folded)
-        solid = union([_compose(prisms, members) for members in _colour_classes(prisms)])
+        solid = union([_from_pieces([prisms[i] for i in members]) for members in _colour_classes(prisms)])
     if solid.status().name != "NoError":
         raise RuntimeError(f"manifold3d could not build the solid: {solid.status()}")
     _SHEETS[folded] = solid
@@ -203,14 +222,12 @@ class Solid:
 
 def solidify(layers: list[FoldedRebo], caps: bool = False, cap_options: CapOptions = CapOptions()) -> Solid:
     """Thicken one or more concentric layers (each by its own thickness), optionally capped."""
-    import manifold3d
-
     parts = [sheet_solid(f) for f in layers]
     if caps:
         solid = union(parts + [end_caps(layers, cap_options)])
     else:
         # nested layers are checked apart (fold_pair), so they need no boolean
-        solid = manifold3d.Manifold.compose(parts) if len(parts) > 1 else parts[0]
+        solid = compose(parts)
     area = sum(f.sheet_area for f in layers)
     # stacking uses each layer's own thickness; the headline number is area-weighted
     t = sum(f.sheet_area * f.spec.thickness for f in layers) / area
