@@ -176,3 +176,19 @@ def test_the_stiffness_package_offers_the_physics_model_lazily():
     from rebo_fold.stiffness.physics.model import PhysicsModel
 
     assert st.PhysicsModel is PhysicsModel
+
+
+def test_cholmod_solves_as_superlu_does_when_the_fast_extra_is_installed():
+    import scipy.sparse as sp
+    from optional_parts import module
+
+    from rebo_fold.stiffness.physics.solve import Factor
+
+    module("cholespy", "cholmod")
+    rng = np.random.default_rng(3)
+    a = sp.random(60, 60, density=0.1, random_state=rng)
+    K = (a @ a.T + sp.identity(60) * 5.0).tocsr()
+    b = rng.normal(size=60)
+    f = Factor(K)
+    assert f.backend == "cholmod"
+    np.testing.assert_allclose(K @ f.solve(b), b, rtol=1e-10, atol=1e-10)

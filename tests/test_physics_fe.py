@@ -1,4 +1,5 @@
-"""The physics model against OpenSees (the ``fe`` extra, installed by .ci/run: these tests never skip).
+"""The physics model against OpenSees (the ``fe`` extra; skipped without it, and failed instead under
+REBO_REQUIRE_ALL=1, as .ci/run sets it: in CI these tests never skip).
 
 Same mesh, same element (ShellDKGT): K agrees to round-off.  Another element
 technology (ASDShellT3: ANDeS membrane + MITC3 Reissner-Mindlin bending) on the
@@ -10,8 +11,8 @@ layer count does not enter the comparison (both solve the same structure).
 from __future__ import annotations
 
 import numpy as np
-import openseespy.opensees as ops
 import pytest
+from optional_parts import module
 
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness.physics import elements as el
@@ -20,6 +21,8 @@ from rebo_fold.stiffness.physics.mesh import build_mesh
 from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
 from rebo_fold.stiffness.physics.sheet import Sheet
 from rebo_fold.stiffness.physics.solve import linear_stiffness
+
+ops = module("openseespy.opensees", "fe")
 
 SHEET = Sheet(E_MPa=3000.0, nu=0.3, thickness=0.2, crease_width=1.0, crease_factor=0.1)
 OTHER_ELEMENT_TOL = 0.03

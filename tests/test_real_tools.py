@@ -1,4 +1,5 @@
-"""Open the written files in real tools where they are installed (skipped otherwise).
+"""Open the written files in real tools (skipped where one is not installed, failed instead under
+REBO_REQUIRE_ALL=1).
 
 FOLD files go through the reference FOLD library (npm ``fold``): it must
 rebuild our faces from the edges alone and convert the file to ORIPA.
@@ -17,18 +18,18 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from optional_parts import FOLD_JS_MODULES, missing, program
 
 from rebo_fold.formats import export
 from rebo_fold.pattern.layout import build_pattern
 from rebo_fold.pattern.spec import ReboSpec
 
-INKSCAPE = shutil.which("inkscape")
 PX_PER_MM = 96 / 25.4
 
 
-@pytest.mark.skipif(INKSCAPE is None, reason="inkscape is not installed")
 @pytest.mark.parametrize("profile", ["laser", "simulator", "print"])
 def test_inkscape_reads_true_size(tmp_path, profile):
+    INKSCAPE = program("inkscape", "inkscape")
     pat = build_pattern(ReboSpec())
     path = export(pat, tmp_path / f"p-{profile}.svg", profile=profile)
     out = subprocess.run([INKSCAPE, "--query-width", "--query-height", str(path)], capture_output=True,
@@ -44,22 +45,18 @@ def test_inkscape_reads_true_size(tmp_path, profile):
     assert w_px / 10 == pytest.approx(pat.width + 10, abs=0.2)
 
 
-def _fold_js() -> str | None:
-    """The npm `fold` library (installed by .ci/run into .ci/node), if node can load it."""
-    node = shutil.which("node")
-    if node is None:
-        return None
-    env_path = str(Path(__file__).resolve().parent.parent / ".ci" / "node" / "node_modules")
+def _fold_js() -> str:
+    """NODE_PATH for the npm `fold` library (.ci/run installs it into .ci/node), or skip/fail."""
+    node = program("node", "fold_js")
     ok = subprocess.run([node, "-e", "require.resolve('fold')"], capture_output=True,
-                        env={**os.environ, "NODE_PATH": env_path})
-    return env_path if ok.returncode == 0 else None
+                        env={**os.environ, "NODE_PATH": str(FOLD_JS_MODULES)})
+    if ok.returncode != 0:
+        missing("fold_js", f"node cannot load it from {FOLD_JS_MODULES}")
+    return str(FOLD_JS_MODULES)
 
 
-FOLD_JS = _fold_js()
-
-
-@pytest.mark.skipif(FOLD_JS is None, reason="node and the npm 'fold' library are not installed")
 def test_reference_fold_library_rebuilds_our_faces_and_converts_to_oripa(tmp_path):
+    FOLD_JS = _fold_js()
     pat = build_pattern(ReboSpec())
     path = export(pat, tmp_path / "p.fold")
     script = Path(__file__).resolve().parent / "tools" / "fold_js_check.js"
@@ -73,7 +70,6 @@ def test_reference_fold_library_rebuilds_our_faces_and_converts_to_oripa(tmp_pat
     assert seen["kept_edges"] == len(kept) and seen["kept_classes"] == kept
 
 
-@pytest.mark.skipif(INKSCAPE is None, reason="inkscape is not installed")
 def test_inkscape_reads_a_plate_with_true_circles_and_arcs_at_true_size(tmp_path):
     from rebo_fold.assembly.plates import plate_layout
     from rebo_fold.assembly.robot import RobotSpec
@@ -81,6 +77,7 @@ def test_inkscape_reads_a_plate_with_true_circles_and_arcs_at_true_size(tmp_path
     from rebo_fold.formats.layers import PROFILES
     from rebo_fold.formats.svg import drawing_to_svg
 
+    INKSCAPE = program("inkscape", "inkscape")
     layout = plate_layout(RobotSpec(), "top")
     path = tmp_path / "top-plate.svg"
     path.write_bytes(drawing_to_svg(plate_drawing(layout), PROFILES["laser"]))

@@ -15,6 +15,7 @@ from urllib.parse import urlparse
 
 import ezdxf
 import pytest
+from optional_parts import missing
 from typer.testing import CliRunner
 
 from rebo_fold.cli import app as cli_app
@@ -40,7 +41,7 @@ def browser():
     try:
         designer.chromium_path()
     except RuntimeError as exc:
-        pytest.fail(str(exc))
+        missing("chromium", str(exc))
     with sync_playwright() as playwright:
         context = designer.launch(playwright)
         yield context
