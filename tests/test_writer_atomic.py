@@ -1,16 +1,17 @@
-"""A bundle appears whole or not at all: stage beside, swap in one step, clean what a kill leaves.
+"""A bundle appears whole or not at all, and a user's files stay: a new folder is staged beside and
+renamed in; an existing one is staged inside and committed under a journal, the manifest last.
 
 The kill test runs a writer in a subprocess and SIGKILLs it at random instants
 while it commits, many times, onto a fresh folder and onto a folder holding a
-previous bundle and a user's own file; after every kill the folder is either
-as it was or the whole new bundle, and the next run leaves no temporary behind.
+previous bundle and a user's own file; after every kill every file is whole and
+the folder holds the old bundle, the new one, or (inside a commit) no manifest;
+the next run finishes the commit and leaves no temporary behind.
 """
 
 from __future__ import annotations
 
 import errno
 import json
-import os
 import random
 import signal
 import subprocess
@@ -74,18 +75,31 @@ def test_a_file_in_the_way_is_refused_before_anything(tmp_path):
     assert _hidden(tmp_path) == [] and (tmp_path / "afile").read_text() == "x"
 
 
-def test_without_an_atomic_swap_two_renames_are_used_and_a_kill_between_them_is_undone(tmp_path, monkeypatch):
+def test_a_commit_a_kill_interrupted_is_finished_by_the_next_run(tmp_path):
+    out = tmp_path / "out"
+    write_result(_result("o", ("a.txt", "gone.txt")), out)
+    dead = _dead_pid()
+    stage = out / f".rebo-stage-{dead}-abcd"
+    (stage / "new" / "sub").mkdir(parents=True)
+    (stage / "new" / "sub" / "b.txt").write_text("n" * 10)       # a.txt already moved in before the kill
+    (stage / "new" / "manifest.json").write_text(json.dumps({"tool": "rebo_fold", "files": [
+        {"path": "a.txt"}, {"path": "sub/b.txt"}]}))
+    (out / "a.txt").write_text("n" * 10)
+    (out / "manifest.json").unlink()
+    (stage / "journal.json").write_text(json.dumps({"moves": ["a.txt", "sub/b.txt"], "remove": ["gone.txt"]}))
+    w.clean_stale(out)
+    assert sorted(p.name for p in out.iterdir()) == ["a.txt", "manifest.json", "sub"]
+    assert (out / "sub" / "b.txt").read_text() == "n" * 10
+
+
+def test_a_stage_without_a_journal_is_removed_and_the_folder_kept(tmp_path):
     out = tmp_path / "out"
     write_result(_result("o"), out)
-    monkeypatch.setattr(w, "_exchange", lambda a, b: False)
+    stage = out / f".rebo-stage-{_dead_pid()}-abcd"
+    (stage / "new").mkdir(parents=True)
+    (stage / "new" / "a.txt").write_text("half")
     write_result(_result("n"), out, force=True)
-    assert (out / "a.txt").read_text() == "n" * 10 and _hidden(tmp_path) == []
-    # a kill between the renames: the folder is gone, the old one sits hidden under a dead pid
-    dead = _dead_pid()
-    os.rename(out, tmp_path / f".out.rebo-old-{dead}-abcd")
-    (tmp_path / f".out.rebo-new-{dead}-abcd").mkdir()
-    w.clean_stale(out)
-    assert (out / "a.txt").read_text() == "n" * 10 and _hidden(tmp_path) == []
+    assert (out / "a.txt").read_text() == "n" * 10 and _hidden(out) == []
 
 
 def test_a_full_disk_leaves_the_folder_as_it_was(tmp_path, monkeypatch):
@@ -99,7 +113,8 @@ def test_a_full_disk_leaves_the_folder_as_it_was(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="No space"):
         write_result(_result("n"), out, force=True)
     monkeypatch.undo()
-    assert (out / "a.txt").read_text() == "o" * 10 and _hidden(tmp_path) == []
+    assert (out / "a.txt").read_text() == "o" * 10 and _hidden(tmp_path) == [] and _hidden(out) == []
+    assert (out / "manifest.json").is_file()
 
 
 def test_the_cli_says_a_full_disk_in_one_line_with_exit_1(tmp_path, monkeypatch):
@@ -142,15 +157,21 @@ write_result(out.result({}, None), sys.argv[1], force=force)
 
 
 def _state(out: Path) -> str:
-    """'absent', 'old' or 'new' -- or a description of a half-written folder."""
+    """'absent', 'old', 'new' or 'committing' (no manifest) -- failing on a half-written file or a manifest
+    that lists a file that is not there."""
     if not out.exists():
         return "absent"
+    files = [p for p in out.rglob("*") if p.is_file() and ".rebo-stage-" not in str(p)]
+    assert all(p.stat().st_size == 40000 for p in files if p.name not in ("manifest.json", "user.txt"))
+    if not (out / "manifest.json").exists():
+        assert any(p.name.startswith(".rebo-stage-") for p in out.iterdir()), "no manifest and no journal"
+        return "committing"
     manifest = json.loads((out / "manifest.json").read_text())
     listed = {f["path"] for f in manifest["files"]}
-    present = {str(p.relative_to(out)) for p in out.rglob("*") if p.is_file()} - {"manifest.json", "user.txt"}
+    present = {str(p.relative_to(out)) for p in files} - {"manifest.json", "user.txt"}
     assert present == listed, f"files {sorted(present ^ listed)[:3]} not matching the manifest"
     tags = {(out / p).read_bytes()[:1] for p in listed}
-    assert len(tags) == 1 and all((out / p).stat().st_size == 40000 for p in listed)
+    assert len(tags) == 1
     return tags.pop().decode()
 
 
@@ -171,7 +192,8 @@ def test_sigkill_at_random_instants_never_leaves_half_a_bundle(tmp_path, start):
             (out / "user.txt").write_text("mine")
         proc = subprocess.Popen([sys.executable, str(script), str(out), "n", "1"])
         deadline = time.monotonic() + 30
-        while not any(".rebo-new-" in p.name for p in parent.iterdir()) and proc.poll() is None:
+        while proc.poll() is None and not any(".rebo-" in p.name for p in
+                                              [*parent.iterdir(), *(out.iterdir() if out.is_dir() else [])]):
             if time.monotonic() > deadline:
                 proc.kill()
                 pytest.fail("the writer never started its commit")
@@ -180,13 +202,13 @@ def test_sigkill_at_random_instants_never_leaves_half_a_bundle(tmp_path, start):
         proc.wait()
         state = _state(out)
         seen.add(state)
-        assert state in (("absent", "n") if start == "fresh" else ("o", "n"))
+        assert state in (("absent", "n") if start == "fresh" else ("o", "n", "committing"))
         if start == "previous":
             assert (out / "user.txt").read_text() == "mine"
         # the next run cleans what the killed one left
         subprocess.run([sys.executable, str(script), str(out), "n", "1"], check=True)
-        assert _state(out) == "n" and _hidden(parent) == []
-    assert len(seen) == 2, seen          # the kills landed both before and after the swap
+        assert _state(out) == "n" and _hidden(parent) == [] and _hidden(out) == []
+    assert {"absent", "n"} <= seen or {"o", "n"} <= seen, seen   # kills landed before and after the commit
 
 
 def test_each_command_has_its_own_default_folder(tmp_path, monkeypatch):

@@ -1,33 +1,38 @@
-"""Writing results to disk: a bundle appears whole or not at all.
+"""Writing results to disk: a bundle appears whole or not at all, and a user's files stay.
 
 ``write_result`` renders nothing; it puts a job's files on disk like this:
 
-1. refuse before touching anything: a file where the folder (or one of its
-   parents) should be, paths that leave the folder, and -- without ``force`` --
-   any file the bundle would replace;
-2. write the whole bundle into a hidden sibling folder
-   (``.NAME.rebo-new-PID-XXXX``), ``manifest.json`` last, and carry the
-   folder's other files into it (hard links): a user's own files, and
-   without ``force`` everything else, stay;
-3. swap the two folders in one step (``renameat2(RENAME_EXCHANGE)`` on Linux;
-   elsewhere two renames, undone on the next run if a kill falls between
-   them) and delete the old one.
+1. refuse before touching anything: an ``--out`` that is empty, ``/`` or the
+   home folder; a file where the folder (or one of its parents) should be; a
+   read-only folder (exit 1); paths that leave the folder; and -- without
+   ``force`` -- any file the bundle would replace;
+2. a folder that does not exist yet is written whole into a hidden sibling
+   (``.NAME.rebo-new-PID-XXXX``) and renamed into place in one step;
+3. into a folder that exists, the bundle is staged inside it
+   (``.rebo-stage-PID-XXXX``), and committed file by file: a journal first,
+   then the old ``manifest.json`` goes, each new file is renamed over its
+   place (a replaced file keeps its mode and owner), the files the old
+   manifest listed and the new bundle does not are removed, and the new
+   manifest comes last.  The folder itself is never moved, re-created or
+   copied, so everything else in it -- a user's files, folders, symlinks,
+   the folder's mode and owner -- stays as it was, and ``--out .`` works.
 
-A kill at any instant leaves the folder as it was or as the new bundle, never
-half of each; what a killed run leaves behind is hidden, named after its
-process and removed by the next run.  With ``force`` the folder's previous
-bundle (the files its old ``manifest.json`` lists) is replaced completely;
-files it does not list are kept.  ``write_file`` does the same for one file
-that a flag such as ``--plot FILE`` names.
+The manifest is the commit record: whenever ``manifest.json`` is there, every
+file it lists is there whole.  A kill while staging leaves the folder as it
+was; a kill inside the commit (a few renames) leaves no manifest and the
+journal, and the next write to that folder finishes the commit before
+anything else.  What a killed run leaves is hidden, named after its process,
+and removed by the next run.  ``write_file`` writes one file (``--plot FILE``)
+through a temporary file and a rename.
 """
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
+import errno
 import json
 import os
 import shutil
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -35,7 +40,8 @@ from typing import Any
 from ..formats.strict_json import dumps
 
 MANIFEST = "manifest.json"
-NEW, OLD = "rebo-new", "rebo-old"
+NEW, OLD = "rebo-new", "rebo-old"        # siblings: a new folder being written; an older release's swap
+STAGE, JOURNAL = ".rebo-stage", "journal.json"   # inside an existing folder: a bundle being committed
 
 
 class OutputError(Exception):
@@ -76,6 +82,14 @@ def _owner(name: str, tag: str) -> int | None:
 
 def clean_stale(target: Path) -> None:
     """Remove what killed runs left beside ``target``; put back a folder a kill left swapped out."""
+    if target.is_dir() and not target.is_symlink():
+        for entry in sorted(target.glob(f"{STAGE}-*")):        # a commit a kill interrupted: finish it
+            pid = _owner(entry.name, STAGE.lstrip("."))
+            if pid is None or (pid != os.getpid() and _alive(pid)) or entry.is_symlink():
+                continue
+            if (entry / JOURNAL).is_file():
+                _commit(target, entry)
+            shutil.rmtree(entry, ignore_errors=True)
     parent = target.parent
     if not parent.is_dir():
         return
@@ -142,8 +156,14 @@ def previous_bundle(out_dir: Path) -> set[str]:
 
 
 def check_folder(out_dir: str | Path) -> None:
-    """Refuse an output folder that cannot be made (a file where it, or a parent, should be)."""
+    """Refuse an output folder that may not or cannot be used: empty, the root or the home folder,
+    a file where it (or a parent) should be, or a folder that is read-only (PermissionError: exit 1)."""
+    why = forbidden_out(out_dir)
+    if why is not None:
+        raise OutputError(f"--out {out_dir!s} {why}; name a folder for the files, such as --out out/")
     out_dir = Path(out_dir)
+    if out_dir.is_dir() and _read_only(out_dir):
+        raise PermissionError(errno.EACCES, "the folder is read-only", str(out_dir))
     blocker = _in_the_way(out_dir)
     if blocker == out_dir:
         raise OutputError(f"--out {out_dir} exists and is not a folder")
@@ -164,80 +184,117 @@ def check_result(result: Any, out_dir: str | Path, force: bool = False) -> list[
     return paths
 
 
-def _carry(old: Path, new: Path, skip: set[str]) -> None:
-    """Hard-link (or copy) every file of ``old`` not in ``skip`` (relative paths) into ``new``;
-    a folder that was empty stays, one that only held skipped files does not."""
-    for dirpath, dirnames, filenames in os.walk(old):
-        here = Path(dirpath)
-        rel_dir = here.relative_to(old)
-        if not dirnames and not filenames:
-            (new / rel_dir).mkdir(parents=True, exist_ok=True)
-        for name in filenames:
-            rel = (rel_dir / name).as_posix()
-            dst = new / rel
-            if rel in skip or dst.exists():
-                continue
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            try:
-                os.link(here / name, dst, follow_symlinks=False)
-            except OSError:
-                shutil.copy2(here / name, dst, follow_symlinks=False)
-        dirnames[:] = [d for d in dirnames if not (here / d).is_symlink()]
+def _replace(src: Path, dst: Path) -> None:
+    """Rename ``src`` over ``dst``; a file it replaces passes on its mode (and, for root, its owner)."""
+    try:
+        old = os.lstat(dst)
+    except FileNotFoundError:
+        old = None
+    if old is not None and stat.S_ISREG(old.st_mode):
+        os.chmod(src, stat.S_IMODE(old.st_mode))
+        if os.geteuid() == 0 and (old.st_uid, old.st_gid) != (os.geteuid(), os.getegid()):
+            os.chown(src, old.st_uid, old.st_gid)
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    os.replace(src, dst)
 
 
-_RENAME_EXCHANGE = 2
-_AT_FDCWD = -100
+def _remove(out_dir: Path, rel: str) -> None:
+    """Remove a file an old manifest listed (never a folder), then its parents that this left empty."""
+    path = out_dir / rel
+    if path.is_symlink() or path.is_file():
+        path.unlink()
+    for parent in path.parents:
+        if parent == out_dir or out_dir not in parent.parents:
+            break
+        try:
+            parent.rmdir()                 # only an empty folder goes
+        except OSError:
+            break
 
 
-def _exchange(a: Path, b: Path) -> bool:
-    """Swap two paths in one step (Linux renameat2); False where the system cannot."""
-    name = ctypes.util.find_library("c")
-    if name is None:
-        return False
-    libc = ctypes.CDLL(name, use_errno=True)
-    fn = getattr(libc, "renameat2", None)
-    if fn is None:
-        return False
-    if fn(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
-        return True
-    err = ctypes.get_errno()
-    if err in (22, 38, 95):        # EINVAL, ENOSYS, EOPNOTSUPP: this file system cannot swap
-        return False
-    raise OSError(err, os.strerror(err), str(b))
+def _commit(out_dir: Path, stage: Path) -> None:
+    """Carry out the journal of ``stage`` (again, after a kill: every step can be repeated)."""
+    journal = json.loads((stage / JOURNAL).read_text())
+    (out_dir / MANIFEST).unlink(missing_ok=True)            # no manifest while the files change
+    for rel in journal["moves"]:
+        if (stage / "new" / rel).exists():
+            _replace(stage / "new" / rel, out_dir / rel)
+    for rel in journal["remove"]:
+        _remove(out_dir, rel)
+    if (stage / "new" / MANIFEST).exists():
+        _replace(stage / "new" / MANIFEST, out_dir / MANIFEST)
+    shutil.rmtree(stage, ignore_errors=True)
+
+
+def _stage(result: Any, paths: list[Path], root: Path, stage: Path) -> None:
+    """Every bundle file and the manifest, written into ``stage``."""
+    for f, target in zip(result.bundle, paths):
+        dst = stage / target.relative_to(root)
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        dst.write_bytes(f.data)
+    (stage / MANIFEST).write_bytes(dumps(result.manifest()))
+
+
+def _write_new(result: Any, out_dir: Path, paths: list[Path]) -> None:
+    """A folder that does not exist yet: written whole beside it, renamed into place."""
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.{NEW}-{os.getpid()}-", dir=out_dir.parent))
+    try:
+        _stage(result, paths, out_dir.resolve(), stage)
+        os.chmod(stage, 0o777 & ~_umask())
+        os.rename(stage, out_dir)
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+
+
+def _write_into(result: Any, out_dir: Path, paths: list[Path], force: bool) -> None:
+    """A folder that exists: staged inside it, then committed file by file (see the module doc)."""
+    root = out_dir.resolve()
+    stage = Path(tempfile.mkdtemp(prefix=f"{STAGE}-{os.getpid()}-", dir=out_dir))
+    try:
+        _stage(result, paths, root, stage / "new")
+        files = [p.relative_to(root).as_posix() for p in paths]
+        old = sorted(previous_bundle(out_dir) - set(files)) if force else []
+        tmp = stage / (JOURNAL + ".tmp")
+        tmp.write_text(json.dumps({"moves": [f for f in files if f != MANIFEST], "remove": old}))
+        os.replace(tmp, stage / JOURNAL)         # from here on, a kill is finished by the next run
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+    _commit(out_dir, stage)
+
+
+def forbidden_out(out_dir: str | Path) -> str | None:
+    """Why ``out_dir`` may never be an output folder (empty, the root, the home folder), or None."""
+    if not str(out_dir).strip():
+        return "is empty"
+    real = Path(os.path.realpath(out_dir))
+    if real == Path(real.anchor):
+        return f"is the root folder {real}"
+    if real == Path(os.path.realpath(Path.home())):
+        return f"is the home folder {real}"
+    return None
+
+
+def _read_only(folder: Path) -> bool:
+    """A folder we may not write, or whose mode says nobody may (root overrides modes; we do not)."""
+    mode = os.stat(folder).st_mode
+    return not os.access(folder, os.W_OK | os.X_OK) or not mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH)
 
 
 def write_result(result: Any, out_dir: str | Path, force: bool = False) -> Path:
     """Write a result's bundle and its manifest as ``out_dir``, whole or not at all; returns the manifest."""
+    check_folder(out_dir)
     out_dir = Path(out_dir)
     if out_dir.is_symlink():
-        out_dir = Path(os.path.realpath(out_dir))      # swap the real folder, keep the link
+        out_dir = Path(os.path.realpath(out_dir))      # write into the real folder, keep the link
     clean_stale(out_dir)
     paths = check_result(result, out_dir, force)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.{NEW}-{os.getpid()}-", dir=out_dir.parent))
-    try:
-        root = out_dir.resolve()
-        for f, target in zip(result.bundle, paths):
-            dst = stage / target.relative_to(root)
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            dst.write_bytes(f.data)
-        (stage / MANIFEST).write_bytes(dumps(result.manifest()))
-        os.chmod(stage, 0o777 & ~_umask())
-        if out_dir.is_dir():
-            mine = {p.relative_to(root).as_posix() for p in paths}
-            replaced = previous_bundle(out_dir) if force else set()
-            _carry(out_dir, stage, mine | replaced)
-            if not _exchange(stage, out_dir):
-                old = out_dir.parent / f".{out_dir.name}.{OLD}-{os.getpid()}-{stage.name.rsplit('-', 1)[-1]}"
-                os.rename(out_dir, old)          # a kill here is undone by the next run (clean_stale)
-                os.rename(stage, out_dir)
-                stage = old
-            shutil.rmtree(stage, ignore_errors=True)     # the previous folder, now swapped out
-        else:
-            os.rename(stage, out_dir)
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
+    if out_dir.is_dir():
+        _write_into(result, out_dir, paths, force)
+    else:
+        _write_new(result, out_dir, paths)
     return out_dir / MANIFEST
 
 
