@@ -7,6 +7,7 @@ computing modules inside the command functions, so ``rebo --help`` and
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Annotated, Any, Optional
 
@@ -49,6 +50,11 @@ class _ReboGroup(TyperGroup):
     def resolve_command(self, ctx: Any, args: Any) -> Any:
         name, cmd, rest = super().resolve_command(ctx, args)
         self._command = cmd                 # the command being run: its flags name the refusals
+        # typer turns an empty path into '.', so an empty --out is caught here, in the words typed
+        for flag, value in zip(rest, rest[1:] + [None]):
+            if (flag == "--out" and value is not None and not value.strip()) or \
+                    (flag.startswith("--out=") and not flag[6:].strip()):
+                raise UserError("--out is empty; name a folder for the files, such as --out out/")
         return name, cmd, rest
 
     def invoke(self, ctx):
@@ -57,28 +63,40 @@ class _ReboGroup(TyperGroup):
         except ImportError:  # pragma: no cover
             from click import exceptions  # type: ignore[no-redef]
         BadParameter, UsageError = exceptions.BadParameter, exceptions.UsageError
+        ours = (exceptions.ClickException, typer.Exit, typer.Abort)   # how typer itself ends or refuses
 
         from ..outputs.write import OutputError
-        from .errors import bad_parameter, in_flag_terms, os_error
+        from .errors import bad_parameter, in_flag_terms, one_line, os_error
+
+        def refuse(text: str, code: int = 2) -> typer.Exit:
+            typer.echo(one_line(f"rebo: error: {text}"), err=True)
+            return typer.Exit(code)
 
         try:
             return super().invoke(ctx)
         except SpecError as exc:
-            typer.echo(f"rebo: error: {in_flag_terms(exc, self._command)}", err=True)
-            raise typer.Exit(2) from None
+            raise refuse(str(in_flag_terms(exc, self._command))) from None
         except (UserError, OutputError, FileExistsError) as exc:
-            typer.echo(f"rebo: error: {exc}", err=True)
-            raise typer.Exit(2) from None
+            raise refuse(str(exc)) from None
         except BadParameter as exc:        # typer's parsing of one flag: name the flag first, as ours do
-            typer.echo(f"rebo: error: {bad_parameter(exc)}".replace("\n", " "), err=True)
-            raise typer.Exit(2) from None
+            raise refuse(bad_parameter(exc)) from None
         except UsageError as exc:          # typer's own parsing: keep it to one line too
-            typer.echo(f"rebo: error: {exc.format_message()}".replace("\n", " "), err=True)
-            raise typer.Exit(2) from None
+            raise refuse(exc.format_message()) from None
         except OSError as exc:             # the file system said no: permission, disk full, a file in the way
             line, code = os_error(exc)
-            typer.echo(f"rebo: error: {line}", err=True)
-            raise typer.Exit(code) from None
+            raise refuse(line, code) from None
+        except ours:
+            raise
+        except Exception as exc:           # a defect of ours or a dependency's: one line, details in a file
+            from .crash import EXIT_INTERNAL, internal_error_line
+
+            if ctx.meta.get("rebo_debug") or os.environ.get("REBO_DEBUG"):
+                import traceback
+
+                traceback.print_exception(type(exc), exc, exc.__traceback__, file=sys.stderr)
+            else:
+                typer.echo(one_line(internal_error_line(exc, sys.argv[1:])), err=True)
+            raise typer.Exit(EXIT_INTERNAL) from None
 
 
 app = typer.Typer(
@@ -99,10 +117,14 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
+    ctx: typer.Context,
     version: Annotated[Optional[bool], typer.Option("--version", callback=_version, is_eager=True,
                                                     help="Print the version and exit.")] = None,
+    debug: Annotated[bool, typer.Option("--debug", help="On an internal error, print the traceback "
+                                        "instead of one line (also REBO_DEBUG=1).")] = False,
 ) -> None:
     """REBO origami springs from the command line."""
+    ctx.meta["rebo_debug"] = debug
 
 
 # Command modules register themselves on import (each keeps its imports lazy).

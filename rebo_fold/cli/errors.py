@@ -73,9 +73,18 @@ def bad_parameter(exc: Any) -> str:
     return f"{hint}: {message}"
 
 
+def one_line(text: str) -> str:
+    """``text`` with every control character (a newline in a path, say) written as an escape."""
+    return "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in text)
+
+
 def os_error(exc: OSError) -> tuple[str, int]:
     """One line and the exit code for a file-system error (1: the environment's fault, 2: the command's)."""
+    from ..tomlfile import InputFileError
+
+    code = 1 if exc.errno in ENVIRONMENT_FAULTS else 2
+    if isinstance(exc, InputFileError):          # a file we were asked to read: its own words
+        return exc.strerror or str(exc), code
     where = f" {exc.filename}" if exc.filename else ""
     reason = exc.strerror or str(exc)
-    code = 1 if exc.errno in ENVIRONMENT_FAULTS else 2
     return f"cannot write{where}: {reason}", code
