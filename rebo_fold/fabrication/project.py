@@ -197,8 +197,9 @@ class OutputOptions:
         if not isinstance(fmts, (list, tuple)) or not all(isinstance(f, str) for f in fmts):
             raise SpecError("formats", f"= {self.formats!r} must be a list of strings", '["svg", "dxf", "pdf"]')
         bad = [f for f in fmts if f not in FORMATS]
-        if bad:
-            raise SpecError("formats", f"unknown format {bad[0]!r}", "a list of " + ", ".join(FORMATS))
+        if bad or not fmts:
+            raise SpecError("formats", f"unknown format {bad[0]!r}" if bad else "names no format",
+                            "a list of " + ", ".join(FORMATS))
         object.__setattr__(self, "formats", tuple(dict.fromkeys(fmts)))
         object.__setattr__(self, "tile_paper", parse_size(self.tile_paper, "tile_paper", PAPERS))
         object.__setattr__(self, "tile_overlap", _number(self.tile_overlap, "tile_overlap", 0.0, 50.0, example="10"))
@@ -351,16 +352,9 @@ def _default_name(table: dict[str, Any], index: int) -> str:
 
 
 def load_project(path: Path) -> Project:
-    import tomllib
+    from ..tomlfile import read_toml
 
-    path = Path(path)
-    if not path.is_file():
-        raise SpecError("project", f"file {path} not found", "a path to a project .toml file")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise SpecError("project", f"{path} is not valid TOML ({exc})") from None
-    return project_from_dict(data)
+    return project_from_dict(read_toml(path, "project", "a path to a project .toml file"))
 
 
 JUGGLER = "juggler"

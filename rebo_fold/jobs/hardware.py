@@ -59,8 +59,10 @@ def robot_spec(spec_file: Path | None = None, flags: dict[str, Any] | None = Non
 
     data: dict[str, Any] = {}
     if spec_file:
+        from ..tomlfile import table as a_table
+
         raw = read_toml(spec_file)
-        data = raw.get("robot", raw)
+        data = a_table(raw["robot"], "robot", "[robot.params] with d = 35") if "robot" in raw else raw
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
     for name, value in (flags or {}).items():
         if value is None:

@@ -35,22 +35,28 @@ def overrides(**fields: Any) -> dict[str, Any]:
 
 
 def read_toml(path: Path, parameter: str = "spec") -> dict[str, Any]:
-    import tomllib
+    from ..tomlfile import read_toml as read
 
-    path = Path(path)
-    if not path.is_file():
-        raise SpecError(parameter, f"file {path} not found", "a path to a .toml file")
-    try:
-        return tomllib.loads(path.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise SpecError(parameter, f"{path} is not valid TOML ({exc})") from None
+    return read(path, parameter)
 
 
-def design_from_dict(data: dict[str, Any]) -> Design:
+SPEC_EXAMPLE = "a [spring] table of spec fields, such as cone_angle = 45"
+
+
+def design_from_dict(data: Any) -> Design:
     """A ReboSpec or DoubleSpec from parsed TOML: top-level keys, a [spring] table, or [outer] + [inner]."""
+    from ..tomlfile import check_depth, table
+
+    data = table(data, "spec", SPEC_EXAMPLE)
+    check_depth(data, "spec")
     if "outer" in data or "inner" in data:
         return DoubleSpec.from_dict(data)
-    return ReboSpec.from_dict(data.get("spring", data))
+    if "spring" in data:
+        others = sorted(k for k in data if k != "spring")
+        if others:
+            raise SpecError(others[0], "is given beside a [spring] table", "every spec field inside [spring]")
+        return ReboSpec.from_dict(table(data["spring"], "spring", SPEC_EXAMPLE))
+    return ReboSpec.from_dict(data)
 
 
 def load_spec_file(path: Path) -> Design:

@@ -153,10 +153,20 @@ class DoubleSpec:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> DoubleSpec:
+        if not isinstance(data, dict):
+            raise SpecError("spring", "must be a table with [outer] and [inner] tables", "[outer] and [inner] tables")
         missing = [k for k in ("outer", "inner") if k not in data]
         if missing:
             raise SpecError(missing[0], "missing table in a double-layer spec", "[outer] and [inner] tables")
-        return cls(outer=ReboSpec.from_dict(data["outer"]), inner=ReboSpec.from_dict(data["inner"]))
+        extra = sorted(k for k in data if k not in ("outer", "inner"))
+        if extra:
+            raise SpecError(extra[0], "is given beside the [outer] and [inner] tables",
+                            f"{extra[0]} inside [outer] and [inner]")
+        for name in ("outer", "inner"):
+            if not isinstance(data[name], dict):
+                raise SpecError(name, "must be a table of spec fields", f"[{name}] with cone_angle = 45")
+        return cls(outer=ReboSpec.from_dict(data["outer"], "outer."),
+                   inner=ReboSpec.from_dict(data["inner"], "inner."))
 
 
 def design_parts(design: ReboSpec | DoubleSpec, part: str = "both") -> dict[str, ReboSpec]:

@@ -39,6 +39,9 @@ LIMITS = {
 }
 UNITS = {"cone_angle": "deg"}
 MIN_FEATURE = 0.1                    # mm: the finest width a laser or a knife can cut (a nonzero tuck)
+# the paper's names (and short forms) for the spec's fields, accepted in files
+SPEC_ALIASES = {"a": "base_side", "a_o": "base_side", "b": "tuck", "b_o": "tuck",
+                "beta": "cone_angle", "dz": "layer_height", "n_r": "n_sides", "n_l": "n_layers"}
 
 
 class ThetaRule(StrEnum):
@@ -76,15 +79,26 @@ class ReboSpec:
         return cls(base_side=a, tuck=b, **kwargs)
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> ReboSpec:
+    def from_dict(cls, data: dict[str, Any], where: str = "") -> ReboSpec:
+        """From a table of fields (or the paper's names for them); ``where`` prefixes the names in a
+        refusal (``outer.``).  Every value is one number or string, and each field is named once."""
         names = {f.name for f in dataclasses.fields(cls)}
-        aliases = {"a": "base_side", "a_o": "base_side", "b": "tuck", "b_o": "tuck",
-                   "beta": "cone_angle", "dz": "layer_height", "n_r": "n_sides", "n_l": "n_layers"}
+        if not isinstance(data, dict):
+            raise SpecError(where.rstrip(".") or "spec", "must be a table of spec fields", "cone_angle = 45")
         clean: dict[str, Any] = {}
+        given: dict[str, str] = {}
         for key, value in data.items():
-            name = aliases.get(key, key)
+            name = SPEC_ALIASES.get(key, key)
             if name not in names:
-                raise SpecError(key, "unknown spec key", "one of " + ", ".join(sorted(names)))
+                raise SpecError(where + key, "unknown spec key", "one of " + ", ".join(sorted(names)))
+            if name in given:
+                raise SpecError("spec", f"{where + given[name]} and {where + key} both set {name}",
+                                "keeping one of them")
+            if isinstance(value, (dict, list)):
+                kind = "a table" if isinstance(value, dict) else "an array"
+                example = next(f.default for f in dataclasses.fields(cls) if f.name == name)
+                raise SpecError(where + key, f"must be a single value, not {kind}", f"{key} = {example!r}")
+            given[name] = key
             clean[name] = value
         return cls(**clean)
 

@@ -99,16 +99,15 @@ def _parse_csv(text: str) -> tuple[list[tuple[float, float]], dict[str, Any]]:
     return points, meta
 
 
-def _parse_toml(text: str) -> tuple[list[tuple[float, float]], dict[str, Any]]:
-    import tomllib
+def _parse_toml(data: dict[str, Any]) -> tuple[list[tuple[float, float]], dict[str, Any]]:
+    from ..tomlfile import table
 
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError("calibration", f"is not valid TOML ({exc})") from None
-    geometry = dict(data.get("geometry", {}))
+    geometry = dict(table(data.get("geometry", {}), "calibration.geometry", "[geometry] with base_side = 20"))
     # `points = ...` written after the [geometry] header lands inside that table in TOML: accept it there too
     raw = data["points"] if "points" in data else geometry.pop("points", [])
+    if not isinstance(raw, list):
+        raise SpecError("calibration.points", "must be an array of [beta, stiffness] pairs",
+                        "points = [[20, 300], [30, 420], [40, 580]]")
     points = []
     for p in raw:
         pair = ((p.get("beta", p.get("beta_deg")), p.get("stiffness", p.get("stiffness_N_per_m")))
@@ -124,12 +123,18 @@ def _parse_toml(text: str) -> tuple[list[tuple[float, float]], dict[str, Any]]:
 
 def load_calibration(path: str | Path) -> LinearBetaLaw:
     """A calibration from a .csv or .toml file (see module doc)."""
+    from ..tomlfile import read_toml
+
     path = Path(path)
-    if not path.is_file():
-        raise SpecError("--calibration", f"file {path} not found", "a .csv or .toml file")
-    text = path.read_text()
-    parse = _parse_toml if path.suffix.lower() == ".toml" else _parse_csv
-    points, meta = parse(text)
+    if path.suffix.lower() == ".toml":
+        points, meta = _parse_toml(read_toml(path, "--calibration", "a .csv or .toml file"))
+    else:
+        if not path.is_file():
+            raise SpecError("--calibration", f"file {path} not found", "a .csv or .toml file")
+        try:
+            points, meta = _parse_csv(path.read_text(encoding="utf-8"))
+        except UnicodeDecodeError:
+            raise SpecError("--calibration", f"{path} is not UTF-8 text", "a .csv or .toml file") from None
     material = str(meta.pop("material", "user sheet"))
     name = str(meta.pop("name", f"calibration {path.name}"))
     geometry = {}

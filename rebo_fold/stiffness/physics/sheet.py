@@ -160,16 +160,12 @@ def sheet_preset(name: str) -> Sheet:
 def load_sheet(path: str | Path) -> Sheet:
     """A sheet from a TOML file: ``E_MPa`` (or ``E_GPa``), ``nu``, ``thickness``, ``crease_width``,
     optional ``crease_factor``, ``density`` (kg/m^3) or ``grammage_gsm``, ``name``."""
-    import tomllib
+    from ...tomlfile import read_toml, table
 
     path = Path(path)
-    if not path.is_file():
-        raise SpecError("--sheet", f"file {path} not found", "a preset name or a .toml file")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError("--sheet", f"{path} is not valid TOML ({exc})") from None
-    data = dict(data.get("sheet", data))
+    data = read_toml(path, "--sheet", "a preset name or a .toml file")
+    data = dict(table(data["sheet"], "sheet", "a [sheet] table with E_MPa, nu, thickness") if "sheet" in data
+                else data)
     name = str(data.pop("name", path.stem))
     source = data.pop("source", str(path))
     sheet = Sheet.from_mapping(data, name=name)
