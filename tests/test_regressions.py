@@ -104,3 +104,69 @@ def test_a_required_input_left_out_is_named_with_what_to_type(args, line):
     res = CliRunner().invoke(app, args)
     assert res.exit_code == 2 and res.stderr.strip() == line
     assert run_and_classify(args) == "refused"
+
+
+# The fresh-machine audit (issue 17): each reproducer, exactly as reported.
+NOT_A_TABLE = ["spring = 5", "spring = 'x'", "spring = []", "spring = [1,2]", "outer = 5\ninner = 5",
+               "outer = {}\ninner = 5"]
+TOO_DEEP = {"array": "x = " + "[" * 200_000 + "]" * 200_000, "inline": "x = " + "{a = " * 5000 + "1" + "}" * 5000,
+            "dotted": ".".join(["a"] * 20_000) + " = 1"}
+
+
+def _spec(tmp_path, text: str) -> str:
+    path = tmp_path / "s.toml"
+    path.write_text(text + "\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("text", NOT_A_TABLE)
+def test_a_spec_table_that_is_not_a_table_is_refused(tmp_path, text):
+    assert run_and_classify(["pattern", "--spec", _spec(tmp_path, text), "--out", "o"]) == "refused"
+
+
+@pytest.mark.parametrize("text", ["robot = 5", "robot = []"])
+def test_a_robot_table_that_is_not_a_table_is_refused(tmp_path, text):
+    assert run_and_classify(["robot", "--spec", _spec(tmp_path, text), "--out", "o"]) == "refused"
+
+
+@pytest.mark.parametrize("kind", sorted(TOO_DEEP))
+def test_deeply_nested_toml_is_refused_with_the_depth_limit(tmp_path, kind):
+    args = ["info", "--spec", _spec(tmp_path, TOO_DEEP[kind])]
+    assert run_and_classify(args) == "refused"
+    assert "nested deeper than 16 levels" in CliRunner().invoke(app, args).stderr
+
+
+def test_two_names_for_one_value_are_refused(tmp_path):
+    args = ["info", "--spec", _spec(tmp_path, "beta = 40\ncone_angle = 41")]
+    assert run_and_classify(args) == "refused"
+    assert CliRunner().invoke(app, args).stderr.strip() == \
+        "rebo: error: --spec: beta and cone_angle both set cone_angle; try keeping one of them"
+    outer = "[outer]\na_o = 20\nbase_side = 20\n[inner]\ncone_angle = 25"
+    assert "outer.a_o and outer.base_side" in CliRunner().invoke(app, ["info", "--spec", _spec(tmp_path, outer)]).stderr
+
+
+@pytest.mark.parametrize("command", [
+    "design --stiffness 1000 --model physics --level 40",                       # no work bound
+    "build --preset juggler --paper a4 --bed 2000x2000 --format tiled",         # the plates' pages not counted
+    "stiffness --path-level -1",                                                # accepted without --path
+    "stiffness --path-level 3",
+    "build --format ''",                                                        # ran the defaults
+])
+def test_fresh_machine_reproducer_is_refused_before_the_work(command):
+    import shlex
+
+    t = time.perf_counter()
+    assert run_and_classify(shlex.split(command) + (["--out", "o"] if command.startswith("build") else [])) == \
+        "refused"
+    assert time.perf_counter() - t < 5.0
+
+
+def test_a_path_with_a_newline_is_one_line():
+    res = CliRunner().invoke(app, ["info", "--spec", "a\nb.toml"])
+    assert res.exit_code == 2 and res.stderr.count("\n") == 1 and "a\\nb.toml" in res.stderr
+
+
+def test_a_spec_that_cannot_be_read_says_read_not_write():
+    res = CliRunner().invoke(app, ["info", "--spec", "/proc/self/mem"])
+    assert res.exit_code == 1
+    assert res.stderr.strip() == "rebo: error: cannot read /proc/self/mem: Input/output error"

@@ -227,7 +227,7 @@ def design_cmd(
     as_json: JsonOpt = False, plot: PlotOpt = None,
     out: Annotated[Optional[Path], typer.Option("--out", help="Write the chosen design's patterns and a "
                                                 "manifest to this folder.", file_okay=False)] = None,
-    force: ForceOpt = False,
+    force: ForceOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
     """Find the single or concentric-pair springs that reach a target stiffness, ranked.
     --model physics searches sides 4-12, side length, layer height, cone angle to 60 deg and the sheets."""
@@ -240,7 +240,8 @@ def design_cmd(
                          stroke=stroke, layers=layers, layer_height=layer_height, thickness=thickness,
                          theta_rule=theta_rule, tolerance_percent=tolerance, grid_step=grid_step, top=top,
                          pick=pick, model=_model(calibration, model, sheet, level), plot=plot is not None,
-                         patterns=out is not None, sheets=None if sheet is None else [sheet])
+                         patterns=out is not None, sheets=None if sheet is None else [sheet],
+                         allow_large=allow_large)
     if out is not None:
         check_result(result, out, force)           # refuse before anything is written (the plot included)
     if plot is not None:

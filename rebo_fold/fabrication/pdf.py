@@ -220,15 +220,18 @@ def _rulers(page, tile: Tile, m: float) -> None:
 
 
 def _minimap(page, tile: Tile, x: float, y: float, cell: float = 3.0) -> None:
-    """A small grid of all pages with this one filled in."""
+    """A small grid of all pages with this one filled in (one grid artist: a page costs the same
+    whatever the number of pages)."""
+    from matplotlib.collections import LineCollection
     from matplotlib.patches import Rectangle
 
-    for r in range(tile.rows):
-        for c in range(tile.cols):
-            here = (r, c) == (tile.row, tile.col)
-            page.add_patch(Rectangle((x + c * cell, y + (tile.rows - 1 - r) * cell * 0.6), cell, cell * 0.6,
-                                     facecolor="black" if here else "white", edgecolor="black",
-                                     linewidth=0.1 * PT))
+    h = cell * 0.6
+    x1, y1 = x + tile.cols * cell, y + tile.rows * h
+    segs = [[(x + c * cell, y), (x + c * cell, y1)] for c in range(tile.cols + 1)] + \
+        [[(x, y + r * h), (x1, y + r * h)] for r in range(tile.rows + 1)]
+    page.add_patch(Rectangle((x + tile.col * cell, y + (tile.rows - 1 - tile.row) * h), cell, h,
+                             facecolor="black", edgecolor="none"))
+    page.add_collection(LineCollection(segs, colors="black", linewidths=0.1 * PT))
 
 
 def figures_to_pdf(figures: Iterable) -> bytes:

@@ -88,7 +88,8 @@ def check_work(project: Any, allow_large: bool = False) -> None:
         bounds.PERFORATION_DASHES.check(dashes, allow_large, "perforation = 2/1")
     out = project.output
     if "tiled" in out.formats:
-        used = {p.material for p in project.parts}
+        used = {p.material for p in project.parts} | \
+            {p.options["plate_material"] for p in project.parts if p.options.get("plate_material") in project.materials}
         pages = 0
         for material in used:
             size = project.sheet_size(material)

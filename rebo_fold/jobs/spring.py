@@ -82,13 +82,17 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     model = _model_or_law(model)
     bounds.PHYSICS_DOFS.check(bounds.physics_dofs(design, model), allow_large)
     options: dict[str, Any] = {}
+    path_level = whole(path_level, "path_level", 1, 40, example=1)
+    if path is None and path_level != 1:
+        raise SpecError("path_level", "sets the mesh of the nonlinear path, which only path asks for",
+                        "path = 20 with it, or leave path_level out")
     if path is not None:
         if not hasattr(model, "force_stroke"):
             raise SpecError("path", "follows the mechanics of the physics model; a fitted law has none",
                             "model = physics")
         rest = (design.outer if isinstance(design, DoubleSpec) else design).geometry.rest_length
         options["path"] = number(path, "path", 0.0, rest, lo_open=True, unit="mm", example=round(rest / 4, 1))
-        options["path_level"] = whole(path_level, "path_level", 1, 40, example=1)
+        options["path_level"] = path_level
         bounds.PATH_DOFS.check(bounds.path_dofs(design, options["path_level"]), allow_large)
     pred = predict(design, model)
     fraction = HOOKEAN_FRACTION if hookean_fraction is None else hookean_fraction
@@ -173,7 +177,7 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
            layer_height: float | None = None, thickness: float | None = None, theta_rule: str | None = None,
            tolerance_percent: float = 2.0, grid_step: float = 1.0, top: int = 8, pick: int = 1,
            model: Any = None, plot: bool = False, patterns: bool = False,
-           sheets: Sequence[Any] | None = None) -> JobResult[Any]:
+           sheets: Sequence[Any] | None = None, allow_large: bool = False) -> JobResult[Any]:
     """The single and concentric-pair springs that reach ``target`` N/m, ranked.
 
     ``patterns`` adds the crease patterns of the design of rank ``pick`` (the bundle);
@@ -205,6 +209,11 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
         whole(layers, "layers", 1, 1000, example=8)
     model = _model_or_law(model)
     if hasattr(model, "design_for"):
+        # each confirmation solve is bounded as `stiffness` bounds one: the specimen of the layers asked for
+        from ..pattern.spec import ReboSpec
+
+        specimen = ReboSpec(n_layers=layers) if layers is not None else ReboSpec()
+        bounds.PHYSICS_DOFS.check(bounds.physics_dofs(specimen, model), allow_large)
         result = _design_itself(model, target, DesignKind(kind), max_cone_angle, max_diameter, stroke, layers,
                                 layer_height, thickness, sheets, tolerance_percent / 100.0, top)
     else:
