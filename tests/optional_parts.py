@@ -21,6 +21,7 @@ PARTS = {
     "fe": ("OpenSees (openseespy), the physics model's reference FE engine",
            'pip install ".[fe]" (it links libblas3 and liblapack3: apt-get install -y libblas3 liblapack3)'),
     "cholmod": ("CHOLMOD (cholespy), the physics model's fast solver", 'pip install ".[fast]"'),
+    "sweep": ("Dask and pyarrow, which rebo sweep runs on", 'pip install ".[sweep]"'),
     "chromium": ("Debian's chromium, for the browser tests", "apt-get install -y chromium"),
     "inkscape": ("Inkscape, the reference SVG reader", "apt-get install -y inkscape"),
     "fold_js": ("the npm FOLD library, the reference FOLD reader",

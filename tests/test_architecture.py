@@ -21,6 +21,7 @@ LAYERS = {  # package: what it may not import (the layers above it)
     "fabrication": ("rebo_fold.jobs", "rebo_fold.cli", "rebo_fold.server"),
     "outputs": ("rebo_fold.jobs", "rebo_fold.cli", "rebo_fold.server", "rebo_fold.fabrication"),
     "jobs": ("rebo_fold.cli", "rebo_fold.server"),
+    "sweeps": ("rebo_fold.cli", "rebo_fold.server", "rebo_fold.formats", "rebo_fold.outputs", "matplotlib"),
 }
 
 

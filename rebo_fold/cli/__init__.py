@@ -136,6 +136,7 @@ from . import (  # noqa: E402, F401
     robot_cmds,
     serve_cmds,
     stiffness_cmds,
+    sweep_cmds,
 )
 
 

@@ -17,6 +17,7 @@ job                     what it makes
 ``workspace``           the juggler's workspace (+ plot, mesh, boundary CSV)
 ``trajectory``          circle or waypoint motor commands (+ plot, CSV)
 ``juggle``              bounce-by-bounce juggling, fixed point, basin (+ plots, CSV)
+``sweep``               a study over spec and sheet parameters on Dask: Parquet table (+ CSV, plots)
 ======================  ==========================================================
 """
 
@@ -32,16 +33,17 @@ if TYPE_CHECKING:  # pragma: no cover
     from .hardware import robot
     from .juggler import juggle, trajectory, workspace
     from .spring import design, stiffness
+    from .study import sweep
 
 # job -> its module (modules are not named after a job, so a job is never shadowed by its module)
 _JOBS = {
     "info": "flat", "presets": "flat", "pattern": "flat", "fold": "folded", "preview": "folded",
     "stiffness": "spring", "design": "spring", "build": "fabricate", "robot": "hardware",
-    "workspace": "juggler", "trajectory": "juggler", "juggle": "juggler",
+    "workspace": "juggler", "trajectory": "juggler", "juggle": "juggler", "sweep": "study",
 }
 
 __all__ = ["build", "design", "fold", "info", "juggle", "pattern", "presets", "preview", "robot", "stiffness",
-           "trajectory", "workspace"]
+           "sweep", "trajectory", "workspace"]
 
 
 def __getattr__(name: str) -> Any:

@@ -112,3 +112,11 @@ def perforation_dashes(design, perforation: tuple[float, float] | None) -> float
         per_cell = 2.0 * g.column_width + 4.0 * g.l1
         total += s.n_sides * s.n_layers * 2 * per_cell / (cut + bridge) + s.n_sides * s.n_layers * 4
     return total
+
+
+# a sweep: its table holds every design, and its solves are estimated before any is run (jobs.sweep)
+SWEEP_POINTS = Bound("designs in the study", 1_000_000, "a table of about 200 MB", "grid",
+                     "use fewer values per --grid or a smaller --sample", "use fewer values or a smaller sample")
+SWEEP_SECONDS = Bound("estimated seconds of solving on the cluster's cores", 3600, "an hour", "grid",
+                      "use fewer designs, a lower --level or more workers (--scheduler)",
+                      "use fewer designs or a lower level")

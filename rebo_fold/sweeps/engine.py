@@ -1,0 +1,79 @@
+"""Running a study's points on Dask: a local cluster on this machine's cores by default (worker processes,
+loopback only), or a user's cluster by its scheduler address.  Tasks are (study, point) and results are
+rows; nothing of ours stands in for the scheduler.
+
+Each local worker is one process with one thread, and its BLAS/OpenMP pools are set to
+``threads`` (default 1) before it starts, so workers do not fight over cores.  On a user's cluster
+the workers keep the environment their owner gave them.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+from ..errors import SpecError
+
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS",
+                    "NUMEXPR_NUM_THREADS")
+
+
+def _distributed() -> Any:
+    try:
+        import distributed
+    except ImportError:
+        raise SpecError("scheduler", "needs Dask's distributed scheduler, which is not installed",
+                        'pip install "rebo_fold[sweep]"') from None
+    return distributed
+
+
+@contextmanager
+def client(scheduler: str | None = None, workers: int | None = None, threads: int = 1) -> Iterator[Any]:
+    """A Dask client: on a new local cluster, or connected to ``scheduler`` (``tcp://HOST:PORT``)."""
+    import logging
+
+    distributed = _distributed()
+    import dask
+
+    if scheduler is not None:
+        try:
+            c = distributed.Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise SpecError("scheduler", f"= {scheduler!r}: no Dask scheduler answers there ({exc})",
+                            "the address `dask scheduler` prints, such as tcp://127.0.0.1:8786") from None
+        try:
+            yield c
+        finally:
+            c.close()
+        return
+    n = workers or os.cpu_count() or 1
+    environ = {v: str(threads) for v in THREAD_VARIABLES}
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+        cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                           dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+        try:
+            with distributed.Client(cluster) as c:
+                yield c
+        finally:
+            cluster.close()
+
+
+def cores(c: Any) -> int:
+    """Threads the cluster behind ``c`` offers (the tasks it runs at once)."""
+    return max(1, sum(c.nthreads().values()))
+
+
+def run(c: Any, task: Callable[..., dict[str, Any]], study: Any, todo: list[tuple[int, dict[str, Any]]],
+        on_row: Callable[[dict[str, Any]], None]) -> None:
+    """Submit every (index, point) of ``todo`` and hand each row to ``on_row`` as it finishes."""
+    distributed = _distributed()
+    if not todo:
+        return
+    remote = c.scatter(study, broadcast=True)
+    futures = [c.submit(task, remote, i, p, pure=False, key=f"rebo-sweep-{i}-{os.urandom(4).hex()}")
+               for i, p in todo]
+    for future in distributed.as_completed(futures):
+        on_row(future.result())
+        future.release()
