@@ -72,7 +72,9 @@ def _supported(dist: str) -> str:
     for req in metadata.requires("rebo_fold") or []:
         name = re.split(r"[\s<>=!~;\[(]", req, maxsplit=1)[0]
         if re.sub(r"[-_.]+", "-", name).lower() == wanted:
-            return req.split(";")[0].strip()
+            spec = req.split(";")[0].strip()[len(name):].strip()
+            bounds = sorted(spec.split(","), key=lambda b: not b.startswith(">"))    # lower bound first
+            return name + ",".join(b.strip() for b in bounds)
     return f"{dist} (not a declared dependency)"
 
 
