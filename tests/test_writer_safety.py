@@ -132,3 +132,19 @@ def test_the_api_refuses_the_same_outs(tmp_path, monkeypatch):
     for out in ("", "/", tmp_path):
         with pytest.raises(OutputError, match="--out"):
             write_result(result, out, force=True)
+
+
+def test_force_never_removes_a_file_outside_the_folder_that_an_old_manifest_names(tmp_path):
+    import json
+
+    out, elsewhere = tmp_path / "p", tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "keep.svg").write_text("mine")
+    (tmp_path / "outside.svg").write_text("mine too")
+    assert _run("pattern", "--format", "svg", "--out", str(out)).exit_code == 0
+    (out / "linked").symlink_to(elsewhere, target_is_directory=True)
+    manifest = json.loads((out / "manifest.json").read_text())
+    manifest["files"] += [{"path": "linked/keep.svg"}, {"path": "../outside.svg"}, {"path": str(tmp_path / "x")}]
+    (out / "manifest.json").write_text(json.dumps(manifest))
+    assert _run("pattern", "--format", "svg", "--out", str(out), "--force").exit_code == 0
+    assert (elsewhere / "keep.svg").read_text() == "mine" and (tmp_path / "outside.svg").read_text() == "mine too"

@@ -152,7 +152,11 @@ def previous_bundle(out_dir: Path) -> set[str]:
     if not isinstance(data, dict) or data.get("tool") != "rebo_fold" or not isinstance(data.get("files"), list):
         return set()
     listed = {f.get("path") for f in data["files"] if isinstance(f, dict)}
-    return {p for p in listed if isinstance(p, str)} | {MANIFEST}
+    root = out_dir.resolve()
+    # only paths that stay inside the folder without passing through a link: an edited manifest
+    # (or a folder since replaced by a symlink) never makes --force remove a file elsewhere
+    return {p for p in listed if isinstance(p, str) and p and not Path(p).is_absolute() and ".." not in Path(p).parts
+            and (out_dir / p).parent.resolve() == root / Path(p).parent} | {MANIFEST}
 
 
 def check_folder(out_dir: str | Path) -> None:
