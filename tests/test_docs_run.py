@@ -16,7 +16,9 @@ Rules (so a reader can trust what the docs show):
 * ``rebo`` commands run in-process; ``pip install ...`` is dropped (the test
   runs in the installed package) and ``python -m pytest`` is the suite itself.
   Anything else runs in bash.
-* A block right after ``<!-- docs-test: skip (reason) -->`` is not run.
+* A block right after ``<!-- docs-test: skip (reason) -->`` is not run; one right after
+  ``<!-- docs-test: needs PART -->`` runs where that optional part is installed (it skips otherwise,
+  naming the install command, and fails under REBO_REQUIRE_ALL=1: see optional_parts).
 
 Each block gets a fresh folder with ``examples/`` linked in.
 """
@@ -39,7 +41,9 @@ from rebo_fold.cli import app
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
 RUN = ("bash", "sh", "shell", "console", "python", "toml")
-FENCE = re.compile(r"(<!-- docs-test: skip[^>]*-->\s*\n)?```(\w*)\n(.*?)```", re.S)
+FENCE = re.compile(r"(<!-- docs-test: skip[^>]*-->\s*\n)?(?:<!-- docs-test: needs (\w+) -->\s*\n)?```(\w*)\n(.*?)```",
+                   re.S)
+NEEDS = {"sweep": ("distributed", "pyarrow")}        # part -> the modules a block of it imports
 
 
 def blocks() -> list:
@@ -47,13 +51,13 @@ def blocks() -> list:
     for path in DOCS:
         text = path.read_text()
         for m in FENCE.finditer(text):
-            lang, body = m.group(2), m.group(3)
+            needs, lang, body = m.group(2), m.group(3), m.group(4)
             if lang not in RUN or m.group(1):
                 continue
             if lang == "toml" and not body.startswith("# rebo "):
                 continue
-            line = text[: m.start(2)].count("\n") + 1
-            out.append(pytest.param(lang, body, id=f"{path.relative_to(ROOT)}:{line}"))
+            line = text[: m.start(3)].count("\n") + 1
+            out.append(pytest.param(lang, body, needs, id=f"{path.relative_to(ROOT)}:{line}"))
     return out
 
 
@@ -105,8 +109,13 @@ def _console(body: str, cwd: Path) -> None:
         assert not missing, f"$ {command} did not print:\n" + "\n".join(missing) + f"\n--- it printed:\n{printed}"
 
 
-@pytest.mark.parametrize("lang,body", blocks())
-def test_documented_block_runs(lang, body, tmp_path, monkeypatch):
+@pytest.mark.parametrize("lang,body,needs", blocks())
+def test_documented_block_runs(lang, body, needs, tmp_path, monkeypatch):
+    if needs:
+        from optional_parts import module
+
+        for name in NEEDS[needs]:
+            module(name, needs)
     (tmp_path / "examples").symlink_to(ROOT / "examples")
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("MPLBACKEND", "Agg")

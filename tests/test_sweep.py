@@ -108,6 +108,14 @@ def test_a_physics_sweep_gives_rebo_stiffness_within_1e_9():
         assert "not yet validated" in r["validation"] and "calibration v1" in r["model"]
 
 
+def test_a_design_past_the_time_limit_is_a_row_with_its_reason():
+    res = jobs.sweep(ReboSpec(n_layers=1), ["cone_angle=30,35"], model=stiffness_model("physics"), workers=1,
+                     timeout=0.1, plots=False)
+    rows = res.values.table.to_pylist()
+    assert [r["feasible"] for r in rows] == [False, False]
+    assert all(r["reason"] == "timeout: took longer than the per-design limit of 0.1 s" for r in rows)
+
+
 def test_the_cli_writes_the_table_pictures_and_manifest_and_a_rerun_resumes(tmp_path):
     out = tmp_path / "s"
     args = ["sweep", "--grid", "cone_angle=20:40:10", "--grid", "tuck=0,5", "--out", str(out), "--csv",

@@ -14,6 +14,12 @@ def _figure(width: float = 6.4, height: float = 4.2) -> Any:
     return Figure(figsize=(width, height), dpi=120)
 
 
+def _wrapped(title: str) -> str:
+    import textwrap
+
+    return textwrap.fill(title, 72)
+
+
 def _png(fig: Any) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", metadata={"Software": None})
@@ -32,7 +38,7 @@ def k_against(table: Any, name: str, title: str) -> bytes:
         ax.plot([r[name] for r in bad], [0.0] * len(bad), "x", color="tab:red", label="refused (see the table)")
     ax.set_xlabel(name)
     ax.set_ylabel("K (N/m)")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(_wrapped(title), fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -57,7 +63,7 @@ def heat_map(table: Any, x: str, y: str, title: str) -> bytes:
     ax.set_yticks(range(len(ys)), [f"{v:g}" if isinstance(v, (int, float)) else str(v) for v in ys], fontsize=7)
     ax.set_xlabel(x)
     ax.set_ylabel(y)
-    ax.set_title(title, fontsize=9)
+    ax.set_title(_wrapped(title), fontsize=9)
     fig.colorbar(image, ax=ax, label="K (N/m)")
     fig.tight_layout()
     return _png(fig)

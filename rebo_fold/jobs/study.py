@@ -16,6 +16,7 @@ from . import bounds
 # (benchmarks/bench_sweep.py); a physics solve costs about 4.7e-5 s per DOF (the 8-layer specimen at
 # level 6: 158,472 DOFs in 7.5 s, benchmarks/bench_physics.py)
 LAW_SECONDS = 1e-3
+AGAIN = ("timeout:", "internal error:")     # rows a rerun tries again (not a property of the design)
 PHYSICS_SECONDS_PER_DOF = 4.7e-5
 
 
@@ -126,7 +127,7 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
 
             def keep(row: dict[str, Any]) -> None:
                 nonlocal finished, failed
-                rows.put(row)
+                rows.put(row, keep=not str(row["reason"]).startswith(AGAIN))
                 finished += 1
                 failed += not row["feasible"]
                 left = (time.perf_counter() - start) / finished * (len(todo) - finished)

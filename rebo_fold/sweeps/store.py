@@ -45,9 +45,10 @@ class RowStore:
             return None
         return row if isinstance(row, dict) and row.get("key") == key else None
 
-    def put(self, row: dict[str, Any]) -> None:
+    def put(self, row: dict[str, Any], keep: bool = True) -> None:
+        """Remember ``row``; with ``keep``, on disk too (a timeout is not kept: a rerun tries it again)."""
         self._memory[row["key"]] = row
-        if self.folder is None:
+        if self.folder is None or not keep:
             return
         fd, tmp = tempfile.mkstemp(prefix=".row-", suffix=".tmp", dir=self.folder)
         with os.fdopen(fd, "w") as fh:
