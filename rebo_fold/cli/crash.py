@@ -42,10 +42,11 @@ def _dependency(exc: BaseException) -> str | None:
     tb: TracebackType | None = exc.__traceback__
     if module is None or module.split(".")[0] in ("builtins", "rebo_fold"):
         last = None
-        while tb is not None:                     # the innermost frame outside rebo_fold and the stdlib
+        while tb is not None:          # the first installed package called below our innermost frame
             name = tb.tb_frame.f_globals.get("__name__", "")
-            installed = "site-packages" in tb.tb_frame.f_code.co_filename
-            if installed and name.split(".")[0] not in ("rebo_fold", "__main__"):
+            if name.split(".")[0] == "rebo_fold":
+                last = None            # frames above our own code (typer calling us) do not count
+            elif last is None and "site-packages" in tb.tb_frame.f_code.co_filename:
                 last = name
             tb = tb.tb_next
         module = last
