@@ -216,3 +216,20 @@ def test_the_same_sweep_on_a_dask_scheduler_and_worker_gives_the_same_table(tmp_
                 p.wait(timeout=30)
             except subprocess.TimeoutExpired:
                 p.kill()
+
+
+# -- design's confirmation solves on the same engine ----------------------------------------------------
+
+def test_design_confirms_on_dask_with_the_same_answers_as_in_turn():
+    from rebo_fold.stiffness.physics.designer import DesignSpace, design_physics
+    from rebo_fold.stiffness.physics.model import PhysicsModel
+    from rebo_fold.sweeps.engine import parallel_map
+
+    space = DesignSpace(n_sides=(5, 6, 8), base_sides=(20.0,), layer_heights=(10.0,), sheets=("synthetic-paper-8mil",),
+                        n_layers=1, confirm=2)
+    serial = design_physics(8000, model=PhysicsModel(), space=space)
+    with parallel_map(workers=2) as (dask_map, where):
+        assert where == "on a local Dask cluster of 2 workers"
+        parallel = design_physics(8000, model=PhysicsModel(), space=space, map_fn=dask_map)
+    assert [d.to_dict() for d in parallel.designs] == [d.to_dict() for d in serial.designs]
+    assert serial.designs

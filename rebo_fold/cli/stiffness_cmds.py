@@ -228,6 +228,11 @@ def design_cmd(
     out: Annotated[Optional[Path], typer.Option("--out", help="Write the chosen design's patterns and a "
                                                 "manifest to this folder.", file_okay=False)] = None,
     force: ForceOpt = False, allow_large: AllowLargeOpt = False,
+    scheduler: Annotated[Optional[str], typer.Option(
+        "--scheduler", help="Physics: run the confirmation solves on this Dask scheduler (tcp://HOST:PORT); "
+                            "default: a local Dask cluster where the sweep extra is installed.")] = None,
+    workers: Annotated[Optional[int], typer.Option(
+        "--workers", help="Physics: local Dask worker processes [one per core].")] = None,
 ) -> None:
     """Find the single or concentric-pair springs that reach a target stiffness, ranked.
     --model physics searches sides 4-12, side length, layer height, cone angle to 60 deg and the sheets."""
@@ -241,7 +246,7 @@ def design_cmd(
                          theta_rule=theta_rule, tolerance_percent=tolerance, grid_step=grid_step, top=top,
                          pick=pick, model=_model(calibration, model, sheet, level), plot=plot is not None,
                          patterns=out is not None, sheets=None if sheet is None else [sheet],
-                         allow_large=allow_large)
+                         allow_large=allow_large, scheduler=scheduler, workers=workers)
     if out is not None:
         check_result(result, out, force)           # refuse before anything is written (the plot included)
     if plot is not None:
@@ -256,6 +261,8 @@ def design_cmd(
         echo_json(payload)
         return
     typer.echo(_table(result.values, pick))
+    if "confirmation_solves_ran" in result.report:
+        typer.echo(f"confirmation solves ran {result.report['confirmation_solves_ran']}")
 
 
 def _betas(d) -> str:

@@ -143,7 +143,8 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
 
 def _design_itself(model: Any, target: float, kind: DesignKind, max_cone_angle: float | None,
                    max_diameter: float | None, stroke: float | None, layers: int | None, layer_height: float | None,
-                   thickness: float | None, sheets: Sequence[Any] | None, tolerance: float, top: int) -> Any:
+                   thickness: float | None, sheets: Sequence[Any] | None, tolerance: float, top: int,
+                   map_fn: Any = None) -> Any:
     """The physics model's own search (``stiffness.physics.designer``): single layers of any sides and sheet."""
     import dataclasses
 
@@ -162,7 +163,7 @@ def _design_itself(model: Any, target: float, kind: DesignKind, max_cone_angle: 
     if stroke is not None:
         space = dataclasses.replace(space, min_stroke=stroke)
     limits = DesignLimits(max_diameter=max_diameter, thickness=thickness, n_layers=layers, layer_height=layer_height)
-    return model.design_for(target, limits=limits, tolerance=tolerance, top=top, space=space)
+    return model.design_for(target, limits=limits, tolerance=tolerance, top=top, space=space, map_fn=map_fn)
 
 
 def _betas(d: Any) -> str:
@@ -177,7 +178,8 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
            layer_height: float | None = None, thickness: float | None = None, theta_rule: str | None = None,
            tolerance_percent: float = 2.0, grid_step: float = 1.0, top: int = 8, pick: int = 1,
            model: Any = None, plot: bool = False, patterns: bool = False,
-           sheets: Sequence[Any] | None = None, allow_large: bool = False) -> JobResult[Any]:
+           sheets: Sequence[Any] | None = None, allow_large: bool = False, parallel: bool = True,
+           scheduler: str | None = None, workers: int | None = None) -> JobResult[Any]:
     """The single and concentric-pair springs that reach ``target`` N/m, ranked.
 
     ``patterns`` adds the crease patterns of the design of rank ``pick`` (the bundle);
@@ -208,14 +210,22 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
     if layers is not None:
         whole(layers, "layers", 1, 1000, example=8)
     model = _model_or_law(model)
+    confirmed_on = ""
     if hasattr(model, "design_for"):
         # each confirmation solve is bounded as `stiffness` bounds one: the specimen of the layers asked for
         from ..pattern.spec import ReboSpec
 
         specimen = ReboSpec(n_layers=layers) if layers is not None else ReboSpec()
         bounds.PHYSICS_DOFS.check(bounds.physics_dofs(specimen, model), allow_large)
-        result = _design_itself(model, target, DesignKind(kind), max_cone_angle, max_diameter, stroke, layers,
-                                layer_height, thickness, sheets, tolerance_percent / 100.0, top)
+        from contextlib import nullcontext
+
+        from ..sweeps.engine import parallel_map
+
+        # the confirmation solves run on Dask (local by default, or at scheduler) unless parallel is False
+        engine = parallel_map(scheduler, workers) if parallel or scheduler else nullcontext((None, "in turn"))
+        with engine as (map_fn, confirmed_on):
+            result = _design_itself(model, target, DesignKind(kind), max_cone_angle, max_diameter, stroke, layers,
+                                    layer_height, thickness, sheets, tolerance_percent / 100.0, top, map_fn)
     else:
         if sheets is not None:
             raise SpecError("sheet", "applies to the physics model only", "model = physics")
@@ -245,4 +255,6 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
         out.extra["design"] = {"units": STIFFNESS_UNITS, "target_N_per_m": result.target,
                                "tolerance": result.tolerance, "model": model.describe(), **chosen.to_dict()}
     report = {**result.to_dict(), "chosen_rank": pick}
+    if hasattr(model, "design_for"):
+        report["confirmation_solves_ran"] = confirmed_on
     return out.result(report, result)

@@ -261,7 +261,9 @@ def _design(body: DesignTargetIn, request: Request) -> JobResult[Any]:
         "thickness": body.thickness_mm, "theta_rule": body.theta_rule, "tolerance_percent": body.tolerance_percent,
         "grid_step": body.grid_step_deg, "top": body.top, "pick": body.pick, "patterns": body.patterns}
     inputs = {"target": body.stiffness_N_per_m, "model": body.model, **options}
-    return run(request, "design", inputs, lambda: jobs.design(body.stiffness_N_per_m, model=model, **options))
+    # a request is one job on the server's pool: no Dask cluster of its own
+    return run(request, "design", inputs,
+               lambda: jobs.design(body.stiffness_N_per_m, model=model, parallel=False, **options))
 
 
 @router.post("/design", summary="Springs for a target stiffness, ranked (as `rebo design --json`)",

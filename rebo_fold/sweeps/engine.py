@@ -77,3 +77,22 @@ def run(c: Any, task: Callable[..., dict[str, Any]], study: Any, todo: list[tupl
     for future in distributed.as_completed(futures):
         on_row(future.result())
         future.release()
+
+
+@contextmanager
+def parallel_map(scheduler: str | None = None, workers: int | None = None,
+                 threads: int = 1) -> Iterator[tuple[Callable[..., Any] | None, str]]:
+    """A ``map(fn, items)`` that runs on Dask, and where it runs; without Dask installed (and no
+    ``scheduler`` asked for) ``(None, ...)``: the caller's plain map, in turn."""
+    if scheduler is None:
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            yield None, 'in turn (pip install "rebo_fold[sweep]" to run them on Dask)'
+            return
+    with client(scheduler, workers, threads) as c:
+        def dask_map(fn: Callable[..., Any], items: Any) -> list[Any]:
+            return c.gather(c.map(fn, list(items), pure=False))
+
+        where = f"on Dask scheduler {scheduler}" if scheduler else f"on a local Dask cluster of {cores(c)} workers"
+        yield dask_map, where

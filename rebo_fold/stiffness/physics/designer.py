@@ -20,8 +20,10 @@ chooses where to look, and ``origin`` says so.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
+from typing import Any
 
 import numpy as np
 
@@ -72,12 +74,61 @@ def _candidate_spec(n_sides: int, n_layers: int, layer_height: float, base_side:
                     base_side=base_side, tuck=tuck, thickness=thickness, glue_tab=min(6.0, 0.9 * base_side))
 
 
-def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpace(), tolerance: float = TOLERANCE,
-                   top: int = 5):
-    """Rank buildable single springs within ``tolerance`` of ``target`` N/m (see module doc)."""
-    from ..design import Design, DesignResult, TargetOutOfReach
+@dataclass(frozen=True)
+class Confirmation:
+    """One shortlisted candidate to confirm with the shell model: all a worker process needs."""
+
+    target: float
+    tolerance: float
+    space: DesignSpace
+    level: Any
+    rig: Any
+    seam: bool
+    sheet: Sheet
+    n_sides: int
+    layer_height: float
+    base_side: float
+    tuck: float
+    cone_angle: float           # the surrogate's cone angle, where the search starts
+    slope: float                # the surrogate's d log K / d beta there
+
+
+def confirm(job: Confirmation):
+    """The candidate's cone angle solved for the target with the full model, its curve checked; a ``Design``,
+    or None where it misses the target, has a limit point inside its stroke or too short a stroke."""
+    from ..design import Design
     from .model import PhysicsModel
     from .stroke import physics_force_stroke
+
+    sheet, space, target = job.sheet, job.space, job.target
+    m = PhysicsModel(sheet=sheet, level=job.level, rig=job.rig, seam=job.seam)
+    make = partial(_candidate_spec, job.n_sides, space.n_layers, job.layer_height, job.base_side, job.tuck,
+                   sheet.thickness)
+    spec = _solve_beta(m, make, job.cone_angle, target, job.tolerance, space, job.slope)
+    if spec is None:
+        return None
+    r = m.solve(spec)
+    if abs(r.stiffness - target) / target > job.tolerance:
+        return None
+    curve = physics_force_stroke(spec, m, bifurcation=spec.cone_angle > BUCKLING_WARN_DEG)
+    if curve.bifurcation_stroke < curve.solid_stroke:
+        return None               # a limit point inside the stroke: not a spring to build
+    if space.min_stroke is not None and curve.usable_stroke < space.min_stroke:
+        return None
+    flags = (f"sheet {sheet.name} ({sheet.thickness:g} mm)",) + r.flags
+    return Design(spec=spec, kind="single", cone_angles=(spec.cone_angle,), stiffness=r.stiffness,
+                  target=float(target), usable_stroke=curve.usable_stroke,
+                  stored_energy=curve.stored_energy, buckling_margin=BUCKLING_WARN_DEG - spec.cone_angle,
+                  outer_diameter=2.0 * spec.geometry.outer_radius, flags=flags,
+                  origin=f"surrogate shortlist, confirmed by the shell model ({r.method})")
+
+
+def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpace(), tolerance: float = TOLERANCE,
+                   top: int = 5, map_fn: Callable | None = None):
+    """Rank buildable single springs within ``tolerance`` of ``target`` N/m (see module doc).  ``map_fn``
+    (``map(confirm, jobs)``'s shape) runs the confirmation solves, e.g. on Dask (``jobs.design``)."""
+    from ..design import DesignResult, TargetOutOfReach
+    from .model import PhysicsModel
 
     if isinstance(target, bool) or not isinstance(target, (int, float)) or not math.isfinite(target) or target <= 0:
         raise SpecError("stiffness", f"= {target!r} must be a positive number of N/m", "stiffness = 1000")
@@ -103,34 +154,20 @@ def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpac
         shortlist.append(i)
         if len(shortlist) >= space.confirm:
             break
-    answers = []
+    jobs = []
     for i in shortlist:
-        sheet = sheets[int(c["sheet"][i])]
-        m = PhysicsModel(sheet=sheet, level=base.level, rig=base.rig, seam=base.seam)
-        make = partial(_candidate_spec, int(c["n_sides"][i]), space.n_layers, float(c["layer_height"][i]),
-                       float(c["base_side"][i]), float(c["tuck"][i]), sheet.thickness)
         sg = surr[int(c["sheet"][i])]
         b_i = float(c["cone_angle"][i])
         args = (c["n_sides"][i], c["base_side"][i], c["layer_height"][i])
         slope = (np.log(sg.predict(*args, b_i + 1.0, space.n_layers)) -
                  np.log(sg.predict(*args, b_i - 1.0, space.n_layers))) / 2.0
-        spec = _solve_beta(m, make, b_i, target, tolerance, space, float(slope))
-        if spec is None:
-            continue
-        r = m.solve(spec)
-        if abs(r.stiffness - target) / target > tolerance:
-            continue
-        curve = physics_force_stroke(spec, m, bifurcation=spec.cone_angle > BUCKLING_WARN_DEG)
-        if curve.bifurcation_stroke < curve.solid_stroke:
-            continue              # a limit point inside the stroke: not a spring to build
-        if space.min_stroke is not None and curve.usable_stroke < space.min_stroke:
-            continue
-        flags = (f"sheet {sheet.name} ({sheet.thickness:g} mm)",) + r.flags
-        answers.append(Design(spec=spec, kind="single", cone_angles=(spec.cone_angle,), stiffness=r.stiffness,
-                              target=float(target), usable_stroke=curve.usable_stroke,
-                              stored_energy=curve.stored_energy, buckling_margin=BUCKLING_WARN_DEG - spec.cone_angle,
-                              outer_diameter=2.0 * spec.geometry.outer_radius, flags=flags,
-                              origin=f"surrogate shortlist, confirmed by the shell model ({r.method})"))
+        jobs.append(Confirmation(target=float(target), tolerance=tolerance, space=space, level=base.level,
+                                 rig=base.rig, seam=base.seam, sheet=sheets[int(c["sheet"][i])],
+                                 n_sides=int(c["n_sides"][i]), layer_height=float(c["layer_height"][i]),
+                                 base_side=float(c["base_side"][i]), tuck=float(c["tuck"][i]), cone_angle=b_i,
+                                 slope=float(slope)))
+    # each shortlisted candidate is confirmed on its own: in turn here, or in parallel by a caller's map
+    answers = [d for d in (map_fn or map)(confirm, jobs) if d is not None]
     answers.sort(key=lambda d: (d.cone_angles[0] > BUCKLING_WARN_DEG, math.floor(abs(d.error) * 100),
                                 -d.buckling_margin, abs(d.error)))
     if not answers:

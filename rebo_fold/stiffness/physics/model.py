@@ -353,7 +353,8 @@ class PhysicsModel:
                 f"sheet: {r.sheet.name}, E {r.sheet.E_MPa:.0f} MPa, crease width {r.sheet.crease_width:.3g} mm, "
                 f"crease factor {r.sheet.crease_factor:.3g}")
 
-    def design_for(self, target: float, *, limits=None, tolerance: float = 0.02, top: int = 5, space=None):
+    def design_for(self, target: float, *, limits=None, tolerance: float = 0.02, top: int = 5, space=None,
+                   map_fn=None):
         """``stiffness.design`` with this model: see ``designer.design_physics``.  Of ``DesignLimits``,
         ``max_cone_angle`` (when raised above 45), ``max_diameter``, ``n_layers``, ``layer_height`` and
         ``thickness`` (keeps the sheets of that thickness) narrow the design space."""
@@ -379,7 +380,7 @@ class PhysicsModel:
                                     "one of " + ", ".join(f"{resolve_sheet(s).thickness:g}" for s in space.sheets))
                 changes["sheets"] = keep
             space = dataclasses.replace(space, **changes)
-        return design_physics(target, model=self, space=space, tolerance=tolerance, top=top)
+        return design_physics(target, model=self, space=space, tolerance=tolerance, top=top, map_fn=map_fn)
 
 
 # the registered model (stiffness.registry): the paper's calibrated sheet, fast level, the test rig
