@@ -6,6 +6,8 @@ Run:  python benchmarks/bench_sweep.py   (needs the sweep extra: pip install ".[
    local cluster of 1 and 2 worker processes; the cluster's start-up is timed apart.
 2. Speedup on the physics model (single layers at the fast level, seconds each): serial against
    1 and 2 workers (one BLAS thread each), and serial with the solver's own threads.
+3. `rebo design --model physics`'s confirmation solves: in turn against a local cluster of 2 workers
+   (the surrogate built once beforehand, so both time the confirmations and the ranking).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import time
 
 from rebo_fold import jobs
 from rebo_fold.jobs.inputs import stiffness_model
+from rebo_fold.jobs.study import TASK_SECONDS
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.sweeps import engine
 from rebo_fold.sweeps.grid import grid_points, parse_axis
@@ -55,15 +58,20 @@ def main() -> None:
     n = len(grid_points([parse_axis(a) for a in law_axes]))
     base = ReboSpec()
     s = serial(base, law_axes)
-    print(f"\n1. law model, {n} designs (tasks)")
-    print("| run | wall s | tasks/s | overhead per task ms |")
+    print(f"\n1. law model, {n} designs (chunked: about {TASK_SECONDS:g} s of work per Dask task)")
+    print("| run | wall s | designs/s | overhead per design ms |")
     print("| --- | ---: | ---: | ---: |")
     print(f"| serial loop | {s:.2f} | {n / s:,.0f} | - |")
     for w in (1, 2):
         up = startup(w)
         wall = on_cluster(base, law_axes, w)
-        print(f"| local cluster, {w} worker(s) (start-up {up:.1f} s) | {wall:.2f} | {n / wall:,.0f} | "
+        print(f"| local cluster, {w} worker(s) (start-up {up:.1f} s, included) | {wall:.2f} | {n / wall:,.0f} | "
               f"{((wall - up) * w - s) / n * 1e3:.2f} |")
+    with engine.client(None, 1) as c:
+        t = time.perf_counter()
+        c.gather(c.map(abs, range(2000), pure=False))
+        print(f"| Dask's own cost per task (2,000 empty tasks, 1 worker) | {time.perf_counter() - t:.2f} | "
+              f"{2000 / (time.perf_counter() - t):,.0f} tasks/s | {(time.perf_counter() - t) / 2:.2f} per task |")
 
     model = stiffness_model("physics")
     phys_axes = ["cone_angle=20:45:5", "n_layers=1,2"]         # 12 designs, about 1-3 s each
@@ -77,6 +85,23 @@ def main() -> None:
     for w in (1, 2):
         wall = on_cluster(spec, phys_axes, w, model)
         print(f"| local cluster, {w} worker(s) x 1 thread | {wall:.1f} | {s / wall:.2f} |")
+
+    from rebo_fold.stiffness.physics.scaling import surrogate_for
+    from rebo_fold.stiffness.physics.sheet import resolve_sheet
+
+    surrogate_for(resolve_sheet("synthetic-paper-8mil"), 2)
+    options = {"model": model, "layers": 2, "sheets": ["synthetic-paper-8mil"]}
+    t = time.perf_counter()
+    jobs.design(4000, parallel=False, **options)
+    s = time.perf_counter() - t
+    t = time.perf_counter()
+    res = jobs.design(4000, workers=2, **options)
+    wall = time.perf_counter() - t
+    print("\n3. rebo design --model physics --stiffness 4000 --layers 2 --sheet synthetic-paper-8mil")
+    print("| confirmation solves | wall s | speedup |")
+    print("| --- | ---: | ---: |")
+    print(f"| in turn | {s:.1f} | 1.00 |")
+    print(f"| {res.report['confirmation_solves_ran']} | {wall:.1f} | {s / wall:.2f} |")
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -75,6 +76,15 @@ def estimated_seconds(study: Any, points: Sequence[dict[str, Any]]) -> float:
     return dofs * step * PHYSICS_SECONDS_PER_DOF
 
 
+TASK_SECONDS = 0.25          # a task's work at least (Dask costs a few ms per task here: bench_sweep.py)
+
+
+def chunk_size(seconds_per_design: float, designs: int, cores: int) -> int:
+    """Designs per Dask task: enough for ``TASK_SECONDS`` of work, but at least 4 tasks per core."""
+    want = math.ceil(TASK_SECONDS / max(seconds_per_design, 1e-6))
+    return max(1, min(want, designs // (4 * cores)))
+
+
 def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: int = 0, model: Any = None,
           store: str | Path | None = None, force: bool = False, scheduler: str | None = None,
           workers: int | None = None, threads: int = 1, timeout: float | None = None, csv: bool = False,
@@ -136,7 +146,7 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
 
             say(f"{reused}/{len(points)} designs done before, {len(todo)} to solve on {cores} cores",
                 reused / len(points))
-            engine.run(client, solve_point, study, todo, keep)
+            engine.run(client, solve_point, study, todo, keep, chunk_size(cost / len(todo), len(todo), cores))
     kept = [rows.get(k) for k in keys]
     table = arrow_table([r for r in kept if r is not None], names)
     out = OutputSet("sweep", extra={"study": study_id(design, axes, sample, seed, study.model),

@@ -65,18 +65,31 @@ def cores(c: Any) -> int:
     return max(1, sum(c.nthreads().values()))
 
 
+def solve_chunk(task: Callable[..., dict[str, Any]], study: Any,
+                items: list[tuple[int, dict[str, Any]]]) -> list[dict[str, Any]]:
+    """One Dask task: the rows of a few points (a chunk, so that cheap designs do not drown in the
+    scheduler's few milliseconds per task)."""
+    return [task(study, i, p) for i, p in items]
+
+
 def run(c: Any, task: Callable[..., dict[str, Any]], study: Any, todo: list[tuple[int, dict[str, Any]]],
-        on_row: Callable[[dict[str, Any]], None]) -> None:
-    """Submit every (index, point) of ``todo`` and hand each row to ``on_row`` as it finishes."""
+        on_row: Callable[[dict[str, Any]], None], chunk: int = 1) -> None:
+    """Submit every (index, point) of ``todo``, ``chunk`` points a task, and hand each row to ``on_row``
+    as its task finishes."""
     distributed = _distributed()
     if not todo:
         return
     remote = c.scatter(study, broadcast=True)
-    futures = [c.submit(task, remote, i, p, pure=False, key=f"rebo-sweep-{i}-{os.urandom(4).hex()}")
-               for i, p in todo]
-    for future in distributed.as_completed(futures):
-        on_row(future.result())
-        future.release()
+    chunks = [todo[k:k + chunk] for k in range(0, len(todo), chunk)]
+    tag = os.urandom(4).hex()
+    futures = c.map(solve_chunk, [task] * len(chunks), [remote] * len(chunks), chunks,
+                    key=[f"rebo-sweep-{tag}-{items[0][0]}" for items in chunks], pure=False)
+    # results come back in batches (one round trip for all that finished meanwhile), each row kept at once
+    for batch in distributed.as_completed(futures, with_results=True).batches():
+        for future, rows in batch:
+            for row in rows:
+                on_row(row)
+            future.release()
 
 
 @contextmanager
