@@ -100,11 +100,16 @@ def parse_axis(text: str, sampled: bool = False) -> Axis:
     return Axis(name, tuple(dict.fromkeys(_cast(name, _number(v.strip(), name)) for v in values.split(","))))
 
 
-def grid_points(axes: list[Axis]) -> list[dict[str, Any]]:
-    """Every combination of the axes' values, the first axis varying slowest."""
+def _names(axes: list[Axis]) -> list[str]:
     names = [a.name for a in axes]
     if len(set(names)) != len(names):
         raise SpecError("grid", f"{names} names a parameter twice", "each parameter in one --grid")
+    return names
+
+
+def grid_points(axes: list[Axis]) -> list[dict[str, Any]]:
+    """Every combination of the axes' values, the first axis varying slowest."""
+    names = _names(axes)
     return [dict(zip(names, combo)) for combo in itertools.product(*(a.values for a in axes))]
 
 
@@ -112,9 +117,7 @@ def sample_points(axes: list[Axis], count: int, seed: int) -> list[dict[str, Any
     """``count`` points of a seeded Latin hypercube over the axes' ranges (whole fields rounded)."""
     from scipy.stats import qmc
 
-    names = [a.name for a in axes]
-    if len(set(names)) != len(names):
-        raise SpecError("grid", f"{names} names a parameter twice", "each parameter in one --grid")
+    _names(axes)
     unit = qmc.LatinHypercube(d=len(axes), seed=seed).random(count)
     points = []
     for row in unit:
