@@ -138,6 +138,8 @@ def test_the_cli_writes_the_table_pictures_and_manifest_and_a_rerun_resumes(tmp_
 
 def test_sweep_refusals_come_before_any_work(tmp_path):
     for args, words in ((["--grid", "E_MPa=1000,2000"], "only the physics model"),
+                        (["--grid", "cone_angle=20,30", "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"],
+                         "local cluster's workers"),
                         (["--grid", "cone_angle=20:45:0.025", "--grid", "tuck=0:10:0.01"], "more than the 1,000,000"),
                         (["--model", "physics", "--grid", "cone_angle=20:45:0.05", "--grid", "n_sides=4:12:1"],
                          "estimated seconds")):

@@ -108,6 +108,9 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     say = progress or (lambda *_a, **_k: None)
     parsed, points = _points(axes, sample, seed)
     names = [a.name for a in parsed]
+    if scheduler is not None and (workers is not None or threads != 1):
+        raise SpecError("workers" if workers is not None else "threads",
+                        "sets the local cluster's workers; a cluster at scheduler keeps its own", "leaving it out")
     if workers is not None:
         workers = whole(workers, "workers", 1, 512, example=2)
     threads = whole(threads, "threads", 1, 256, example=1)
@@ -129,7 +132,6 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
             bounds.SWEEP_SECONDS.check(cost / (workers or os.cpu_count() or 1), allow_large)
         if force:
             rows.clear()
-        rows.open()
         with engine.client(scheduler, workers, threads) as client:
             cores = engine.cores(client)
             bounds.SWEEP_SECONDS.check(cost / cores, allow_large)

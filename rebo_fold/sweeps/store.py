@@ -25,10 +25,6 @@ class RowStore:
         self.folder = Path(folder) if folder is not None else None
         self._memory: dict[str, dict[str, Any]] = {}
 
-    def open(self) -> None:
-        if self.folder is not None:
-            self.folder.mkdir(parents=True, exist_ok=True)
-
     def clear(self) -> None:
         self._memory.clear()
         if self.folder is not None and self.folder.is_dir():
@@ -50,6 +46,7 @@ class RowStore:
         self._memory[row["key"]] = row
         if self.folder is None or not keep:
             return
+        self.folder.mkdir(parents=True, exist_ok=True)       # made by the first row: a refusal leaves nothing
         fd, tmp = tempfile.mkstemp(prefix=".row-", suffix=".tmp", dir=self.folder)
         with os.fdopen(fd, "w") as fh:
             json.dump(row, fh, allow_nan=False)
