@@ -102,7 +102,7 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     from ..sweeps import engine
     from ..sweeps.grid import SHEET_FIELDS
     from ..sweeps.store import RowStore
-    from ..sweeps.task import VALIDATION, Study, key_of, solve_point
+    from ..sweeps.task import Study, key_of, solve_point
     from ..validate import number, whole
 
     say = progress or (lambda *_a, **_k: None)
@@ -163,6 +163,6 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     feasible = sum(1 for v in table.column("feasible").to_pylist() if v)
     report = {"designs": table.num_rows, "feasible": feasible, "refused": table.num_rows - feasible,
               "computed": len(todo), "reused": reused, "parameters": names, "model": study.model.name,
-              "validation": VALIDATION[study.kind], "columns": table.column_names,
+              "validation": study.validation, "columns": table.column_names,
               "where": "local Dask cluster" if scheduler is None else f"Dask scheduler {scheduler}"}
     return out.result(report, SweepValues(table, len(todo), reused))

@@ -24,6 +24,7 @@ from .grid import SHEET_FIELDS
 # what each kind of model has been checked against (docs/physics.md, docs/stiffness.md)
 VALIDATION = {
     "law": "the paper's fitted line over its seven single-layer specimens (R^2 0.95); outside them an extrapolation",
+    "calibration": "a line fitted to the user's own measured points; outside them an extrapolation",
     "physics": "verified against OpenSees within 1 %; not yet validated against the measured springs "
                "(K(45)/K(25) 3.2 against the measured 1.9, docs/physics.md)",
 }
@@ -40,6 +41,15 @@ class Study:
     @property
     def kind(self) -> str:
         return "physics" if hasattr(self.model, "facts") else "law"
+
+    @property
+    def validation(self) -> str:
+        """What the study's model has been checked against (every row says it)."""
+        from ..stiffness.model import PAPER_LAW
+
+        if self.kind == "law" and self.model != PAPER_LAW:
+            return VALIDATION["calibration"]
+        return VALIDATION[self.kind]
 
 
 def design_of(study: Study, point: dict[str, Any]) -> Any:
@@ -142,5 +152,5 @@ def solve_point(study: Study, index: int, point: dict[str, Any]) -> dict[str, An
     return {"index": index, "key": key_of(study, point), **point, **answer, "model": model.name,
             "calibration": json.dumps(calibration, sort_keys=True) if isinstance(calibration, dict)
             else str(describe.get("source", "")),
-            "validation": VALIDATION[study.kind], "seconds": time.perf_counter() - start,
+            "validation": study.validation, "seconds": time.perf_counter() - start,
             "host": f"{socket.gethostname()}:{os.getpid()}"}
