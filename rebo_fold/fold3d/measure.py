@@ -53,7 +53,7 @@ def measurements(folded, solid=None, areal_density: float = AREAL_DENSITY_G_M2) 
 
         # the thick sheet's own envelope is a little wider: its fins creep out (docs/fold3d.md)
         out["solid_outer_diameter_mm"] = 2.0 * max(sheet_radius(f) for f in layers)
-        out["solid_volume_mm3"] = solid.volume
+        out["solid_volume_mm3"] = round(solid.volume, 6)     # a union's last digits vary run to run (manifold3d 3)
         out["sheet_volume_mm3"] = solid.expected_volume
         out["solid_caps"] = solid.caps
     return out
