@@ -17,8 +17,8 @@ from . import bounds
 # (benchmarks/bench_sweep.py); a physics solve costs about 4.7e-5 s per DOF (the 8-layer specimen at
 # level 6: 158,472 DOFs in 7.5 s, benchmarks/bench_physics.py)
 LAW_SECONDS = 1e-3
-AGAIN = ("timeout:", "internal error:")     # rows a rerun tries again (not a property of the design)
 PHYSICS_SECONDS_PER_DOF = 4.7e-5
+AGAIN = ("timeout:", "internal error:")     # rows a rerun tries again (not a property of the design)
 
 
 @dataclass(frozen=True)
@@ -39,10 +39,7 @@ def _points(axes: Sequence[str], sample: int | None, seed: int) -> tuple[list[An
         parsed = [parse_axis(a, sampled=True) for a in axes]
         return parsed, sample_points(parsed, sample, whole(seed, "seed", 0, 2**32 - 1, example=0))
     parsed = [parse_axis(a) for a in axes]
-    count = 1
-    for a in parsed:
-        count *= len(a.values)
-    bounds.SWEEP_POINTS.check(count)
+    bounds.SWEEP_POINTS.check(math.prod(len(a.values) for a in parsed))
     return parsed, grid_points(parsed)
 
 
@@ -134,11 +131,13 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
             rows.clear()
         with engine.client(scheduler, workers, threads) as client:
             cores = engine.cores(client)
-            bounds.SWEEP_SECONDS.check(cost / cores, allow_large)
+            if scheduler is not None:
+                bounds.SWEEP_SECONDS.check(cost / cores, allow_large)
             start, finished, failed = time.perf_counter(), 0, 0
 
             def keep(row: dict[str, Any]) -> None:
                 nonlocal finished, failed
+                row["key"] = keys[row["index"]]          # hashed once, here, not again by the worker
                 rows.put(row, keep=not str(row["reason"]).startswith(AGAIN))
                 finished += 1
                 failed += not row["feasible"]

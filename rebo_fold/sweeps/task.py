@@ -149,7 +149,7 @@ def solve_point(study: Study, index: int, point: dict[str, Any]) -> dict[str, An
     model = study.model
     describe = model.describe()
     calibration = describe.get("calibration")
-    return {"index": index, "key": key_of(study, point), **point, **answer, "model": model.name,
+    return {"index": index, "key": None, **point, **answer, "model": model.name,   # the caller keys the row
             "calibration": json.dumps(calibration, sort_keys=True) if isinstance(calibration, dict)
             else str(describe.get("source", "")),
             "validation": study.validation, "seconds": time.perf_counter() - start,
