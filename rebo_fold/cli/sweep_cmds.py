@@ -7,7 +7,6 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..choices import ModelName, Twist
 from . import UserError, app
 from .progress import progress
 from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, PresetOpt, QuietOpt, SpecFileOpt, echo_json, out_folder
@@ -51,7 +50,7 @@ def sweep_cmd(
 
     out_folder(out)
     base = resolve_design(preset, spec)
-    chosen = _model(calibration, ModelName(model) if model else None, sheet, level, Twist(twist) if twist else None)
+    chosen = _model(calibration, model, sheet, level, twist)
     # a rerun of the same study replaces its own table (that is how it resumes); another needs --force
     same = _study(out / MANIFEST) == study_id(base, grid, sample, seed, chosen)
     if (out / MANIFEST).exists() and not same and not force:
