@@ -145,3 +145,15 @@ def test_measurements_of_the_juggler(juggler):
     assert m["clearance_3d_mm"] >= m["clearance_bound_mm"] - 1e-9
     single = measurements(juggler.outer)
     assert "solid_volume_mm3" not in single and single["part"] == "outer"
+
+
+def test_one_design_gives_one_solid_run_after_run(juggler):
+    """The same design must give the same file bytes (the server's download is the CLI's file); manifold3d
+    3.0 unioned the slabs in a thread-dependent order, so its meshes differed from run to run."""
+    from rebo_fold.fold3d import solid as solid_module
+
+    stls = set()
+    for _ in range(4):
+        solid_module._SHEETS.clear()                 # build every sheet again, not from the per-layer cache
+        stls.add(render(solidify(juggler.layers), "stl"))
+    assert len(stls) == 1
