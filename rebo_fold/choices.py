@@ -114,3 +114,9 @@ class WorkspaceMesh(StrEnum):
 def names(choice: type[StrEnum]) -> tuple[str, ...]:
     """The accepted texts of a choice, in order."""
     return tuple(m.value for m in choice)
+
+
+class Protocol(StrEnum):
+    """How the stiffness is measured: ``paper``, the paper's compression test done virtually."""
+
+    PAPER = "paper"

@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..choices import DesignKind, ModelName, Twist
+from ..choices import DesignKind, ModelName, Protocol, Twist
 from . import app
 from .spec_options import (
     AllowLargeOpt,
@@ -102,6 +102,22 @@ def _path_rows(p: dict) -> list[tuple[str, str]]:
     return rows
 
 
+def _protocol_rows(t: dict) -> list[tuple[str, str]]:
+    """What the virtual test recorded and fitted."""
+    chain = t["chain"]
+    units = "; ".join(f"{part} {c['units']} units, {c['units_collapsed']} gave way" if part != "single" else
+                      f"{c['units']} units, {c['units_collapsed']} gave way" for part, c in chain["parts"].items())
+    return [("virtual test", f"the paper's protocol: chain of {chain['unit_layers']}-layer paths, level "
+                             f"{chain['level']} ({units}), {t['seconds']:.1f} s"),
+            ("  K (linear fit)", f"{t['stiffness_N_per_m']:.1f} N/m over the Hookean region, R^2 "
+                                 f"{t['r_squared']:.4f}"),
+            ("  Hookean region", f"{t['hookean_end_stroke_mm']:.2f} mm, {t['hookean_fraction_of_travel']:.0%} of "
+                                 f"the {t['travel_mm']:.1f} mm travel"),
+            ("  tangent at rest", f"{t['tangent_at_rest_N_per_m']:.1f} N/m (the model's K; the chain on the path's "
+                                  f"mesh, before scaling: {t['unscaled_chain_tangent_N_per_m']:.1f} N/m)"),
+            ("  record ends", f"{t['reached_stroke_mm']:.2f} mm: {t['stopped']}")]
+
+
 def _physics_rows(report: dict) -> list[tuple[str, str]]:
     """Discretisation, convergence, energy split, rig and sheet of each layer (the physics model's facts)."""
     facts = report["physics"]
@@ -137,7 +153,13 @@ def stiffness(
     path: Annotated[Optional[float], typer.Option(
         "--path", help="Physics: also follow the nonlinear path (corotational shell, ply contact) to MM of "
                        "stroke; the CSV and plot then hold it.")] = None,
-    path_level: Annotated[int, typer.Option("--path-level", help="Mesh level of the nonlinear path [1].")] = 1,
+    path_level: Annotated[int, typer.Option("--path-level", help="Mesh level of the nonlinear path (of --path "
+                                                                 "or --protocol) [1].")] = 1,
+    protocol: Annotated[Optional[Protocol], typer.Option(
+        "--protocol", help="Physics: run the paper's compression test virtually (to stacked or 40 N) and fit K "
+                           "over its Hookean region; the CSV and plot then hold its record.")] = None,
+    unit_layers: Annotated[int, typer.Option("--unit-layers", help="Layers per unit of the virtual test's "
+                                                                   "chain [1].")] = 1,
     as_json: JsonOpt = False, plot: PlotOpt = None, csv: CsvOpt = None, force: ForceOpt = False,
     allow_large: AllowLargeOpt = False,
 ) -> None:
@@ -154,7 +176,8 @@ def stiffness(
                     base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
     result = jobs.stiffness(chosen, model=_model(calibration, model, sheet, level, twist), springs=springs,
                             stacked=stacked, hookean_fraction=hookean_fraction, plot=plot is not None,
-                            csv=csv is not None, allow_large=allow_large, path=path, path_level=path_level)
+                            csv=csv is not None, allow_large=allow_large, path=path, path_level=path_level,
+                            protocol=protocol, unit_layers=unit_layers)
     warn(result)
     report = dict(result.report)
     if plot is not None:
@@ -178,6 +201,8 @@ def stiffness(
         rows += _physics_rows(report)
     if "path" in report["curve"]:
         rows += _path_rows(report["curve"]["path"])
+    if "protocol" in report:
+        rows += _protocol_rows(report["protocol"])
     strain = report["stress_strain"]
     rows += [
         ("buckling margin", f"{pred.buckling_margin:.1f} deg below 45 deg"),

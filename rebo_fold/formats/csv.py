@@ -78,3 +78,17 @@ def path_csv(path: Any, about: Mapping[str, str]) -> str:
     rows = "".join(f"{s:.6f},{f:.6f},{k:.6f},{n},{c}\n" for s, f, k, n, c in
                    zip(d["stroke_mm"], d["force_N"], d["tangent_N_per_m"], d["negative_pivots"], d["contacts"]))
     return head + "stroke_mm,force_N,tangent_stiffness_N_per_m,negative_pivots,contacts\n" + rows
+
+
+def protocol_csv(test: Any, about: Mapping[str, str]) -> str:
+    """The virtual test's record point by point (stroke, force); ``#`` lines give its fit and how it ended."""
+    d = test.to_dict()
+    head = "".join(f"# {key}: {value}\n" for key, value in about.items())
+    head += (f"# protocol: the paper's compression test, done virtually (a chain of {d['chain']['unit_layers']}-"
+             f"layer paths, level {d['chain']['level']}, strength spread {d['chain']['strength_spread']:g})\n"
+             f"# fit: K = {d['stiffness_N_per_m']:.6g} N/m over {d['hookean_end_stroke_mm']:.6g} mm "
+             f"({d['hookean_fraction_of_travel']:.4f} of {d['travel_mm']:.6g} mm travel), R^2 {d['r_squared']:.6f}\n"
+             f"# rule: {d['rule']}\n# tangent at rest: {d['tangent_at_rest_N_per_m']:.6g} N/m\n"
+             f"# stopped: {d['stopped']}\n")
+    rows = "".join(f"{s:.6f},{f:.6f}\n" for s, f in zip(d["curve"]["stroke_mm"], d["curve"]["force_N"]))
+    return head + "stroke_mm,force_N\n" + rows

@@ -40,6 +40,40 @@ class StiffnessValues:
     springs: int
 
 
+def _protocol(protocol: Any, path: float | None, model: Any, design: Design, unit_layers: int, level: int,
+              allow_large: bool) -> str:
+    """The protocol asked for, checked: the paper's test, on the physics model, without ``path``."""
+    from ..choices import Protocol
+
+    if protocol not in tuple(Protocol):
+        raise SpecError("protocol", f"= {protocol!r} is not one of: {', '.join(Protocol)}", "protocol = paper")
+    if not hasattr(model, "force_stroke"):
+        raise SpecError("protocol", "runs the test on the mechanics of the physics model; a fitted law has none",
+                        "model = physics")
+    if path is not None:
+        raise SpecError("path", "is the plain nonlinear path; protocol runs the whole test, which follows its "
+                        "own path", "leave path out with protocol")
+    whole(unit_layers, "unit_layers", 1, 40, example=1)
+    for spec in (design.parts().values() if hasattr(design, "parts") else [design]):
+        if spec.n_layers % unit_layers:
+            raise SpecError("unit_layers", f"= {unit_layers} must divide the spring's {spec.n_layers} layers",
+                            "unit_layers = 1")
+    bounds.PATH_DOFS.check(bounds.path_dofs(_units(design, unit_layers), level), allow_large)
+    return str(protocol)
+
+
+def _units(design: Design, unit_layers: int) -> Design:
+    """The design with ``unit_layers`` layers per part: what the virtual test's paths solve."""
+    from dataclasses import replace
+
+    from ..pattern.double import DoubleSpec
+
+    if isinstance(design, DoubleSpec):
+        return replace(design, outer=replace(design.outer, n_layers=unit_layers),
+                       inner=replace(design.inner, n_layers=unit_layers))
+    return replace(design, n_layers=unit_layers)
+
+
 def _about(model: Any, pred: Any) -> dict[str, str]:
     """What every output of the stiffness job says of its source: model, calibration, discretisation."""
     about = {"model": model.name}
@@ -58,7 +92,8 @@ def _about(model: Any, pred: Any) -> dict[str, str]:
 
 def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: int = 1,
               hookean_fraction: float | None = None, plot: bool = False, csv: bool = False,
-              allow_large: bool = False, path: float | None = None, path_level: int = 1) -> JobResult[StiffnessValues]:
+              allow_large: bool = False, path: float | None = None, path_level: int = 1,
+              protocol: str | None = None, unit_layers: int = 1) -> JobResult[StiffnessValues]:
     """Predicted stiffness (N/m), usable stroke, stored energy and stress-strain of a design.
 
     With ``plot`` the force-stroke PNG is a single file (role ``plot``), with ``csv`` the sampled
@@ -69,6 +104,10 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     model, one layer spec) also follows the geometrically nonlinear path with ply contact to that stroke
     on a mesh of ``path_level`` (bounded by ``bounds.PATH_DOFS``): it is then the curve the CSV holds and
     the plot draws over the analytic one, and ``report["curve"]["path"]`` says where it limits or buckles.
+    ``protocol="paper"`` (physics model) runs the paper's compression test virtually
+    (``stiffness.physics.protocol``: a chain of ``unit_layers``-layer paths on a mesh of ``path_level``) and
+    reports its fitted K, Hookean share and R^2 under ``report["protocol"]``; its record is then the curve
+    the CSV holds and the plot draws.
     """
     from ..pattern.double import DoubleSpec
     from ..stiffness.combine import robot_stiffness, series
@@ -83,9 +122,14 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     bounds.PHYSICS_DOFS.check(bounds.physics_dofs(design, model), allow_large)
     options: dict[str, Any] = {}
     path_level = whole(path_level, "path_level", 1, 40, example=1)
-    if path is None and path_level != 1:
-        raise SpecError("path_level", "sets the mesh of the nonlinear path, which only path asks for",
-                        "path = 20 with it, or leave path_level out")
+    if protocol is not None:
+        protocol = _protocol(protocol, path, model, design, unit_layers, path_level, allow_large)
+    elif unit_layers != 1:
+        raise SpecError("unit_layers", "sets the chain of the virtual test, which only protocol asks for",
+                        "protocol = paper with it, or leave unit_layers out")
+    if path is None and protocol is None and path_level != 1:
+        raise SpecError("path_level", "sets the mesh of the nonlinear path, which only path or protocol asks "
+                        "for", "path = 20 with it, or leave path_level out")
     if path is not None:
         if not hasattr(model, "force_stroke"):
             raise SpecError("path", "follows the mechanics of the physics model; a fitted law has none",
@@ -116,6 +160,12 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     report["source"] = about
     if hasattr(model, "facts"):
         report["physics"] = model.facts(design)
+    test = None
+    if protocol is not None:
+        from ..stiffness.physics.protocol import virtual_test
+
+        test = virtual_test(design, model, level=path_level, unit_layers=unit_layers)
+        report["protocol"] = test.to_dict()
     out = OutputSet("stiffness")
     if plot:
         from ..formats.stiffness_plot import plot_png
@@ -127,13 +177,19 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
         nonlinear = getattr(curve, "path", None)
         paths = [] if nonlinear is None else [(f"nonlinear path, level {nonlinear.mesh['level']}",
                                                nonlinear.strokes, nonlinear.forces)]
+        if test is not None:
+            paths = [(f"virtual test (level {test.level} chain): {test.fit.slope:.0f} N/m over "
+                      f"{test.fit.fraction:.0%} of travel", test.strokes, test.forces)]
         out.add("force_stroke.png", plot_png([(label, curve)], title=title, paths=paths),
                 role="plot", bundle=False, format="png", model=model.name)
     if csv:
-        from ..formats.csv import force_stroke_csv, path_csv
+        from ..formats.csv import force_stroke_csv, path_csv, protocol_csv
 
         nonlinear = getattr(curve, "path", None)
-        text = force_stroke_csv(curve, about) if nonlinear is None else path_csv(nonlinear, about)
+        if test is not None:
+            text = protocol_csv(test, about)
+        else:
+            text = force_stroke_csv(curve, about) if nonlinear is None else path_csv(nonlinear, about)
         out.add("force_stroke.csv", text.encode(), role="csv", bundle=False,
                 format="csv", units="mm, N, N/m, J", model=model.name)
     warnings = tuple(f"flagged: {f}" for f in pred.flags) + spec_warnings(design)

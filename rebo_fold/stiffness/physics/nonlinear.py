@@ -198,10 +198,11 @@ class PathSolver:
 
     # -- the path ----------------------------------------------------------------------
     def solve(self, stroke: float, steps: int = 20, progress=None, max_seconds: float | None = None,
-              strict: bool = True) -> NonlinearCurve:
+              strict: bool = True, first_step: float | None = None) -> NonlinearCurve:
         """Follow the path to ``stroke`` mm in about ``steps`` steps (grown and cut as needed).  A stroke that
         cannot be reached (past a snap-back the path turns back in the stroke itself, which displacement
-        control cannot follow) raises ``SolveError`` (``strict``) or ends the path there, saying why."""
+        control cannot follow) raises ``SolveError`` (``strict``) or ends the path there, saying why.
+        ``first_step`` (mm) starts with a smaller step, so the record's first secant is the tangent at rest."""
         if isinstance(stroke, bool) or not isinstance(stroke, (int, float)) or not stroke > 0:
             raise SpecError("stroke", f"= {stroke!r} must be a positive number of mm", "stroke = 5")
         t0 = time.perf_counter()
@@ -213,7 +214,7 @@ class PathSolver:
         k0 = self._reaction_tangent(K, lu)
         scale = abs(k0) * stroke
         ds_max = stroke / steps
-        ds = ds_max
+        ds = ds_max if first_step is None else min(first_step, ds_max)
         s = 0.0
         points: list[StrokePoint] = []
         bif: float | None = None
@@ -299,7 +300,8 @@ def _limit_between(a: StrokePoint, b: StrokePoint) -> tuple[float, float]:
 
 
 def path_solve(spec, level: int, sheet, stroke: float, *, steps: int = 20, contact: bool = False,
-               progress=None, max_seconds: float | None = None, strict: bool = True) -> NonlinearCurve:
+               progress=None, max_seconds: float | None = None, strict: bool = True,
+               first_step: float | None = None) -> NonlinearCurve:
     """The nonlinear force-stroke path of one layer spec (see module doc)."""
     from .mesh import build_mesh
 
@@ -310,7 +312,7 @@ def path_solve(spec, level: int, sheet, stroke: float, *, steps: int = 20, conta
 
         plies = PlyContact(system.mesh, sheet.thickness)
     return PathSolver(system, plies).solve(stroke, steps=steps, progress=progress, max_seconds=max_seconds,
-                                           strict=strict)
+                                           strict=strict, first_step=first_step)
 
 
 __all__ = ["NonlinearCurve", "PathSolver", "StrokePoint", "path_solve"]

@@ -1,0 +1,385 @@
+"""The paper's compression test, done virtually: the curve a test machine records and K as its engineer fits it.
+
+What the Instron did (SPEC.md, "stiffness"): compress the spring from its rest
+length until the layers are stacked or the force passes 40 N, record force
+against stroke, and take K as the slope of a linear fit over the Hookean region.
+Here:
+
+* **The curve.** A full 8-layer path at a converged mesh is out of reach, so the
+  spring is a series chain of *units* (``unit_layers`` layers each), every unit
+  the nonlinear path of its shell with ply contact (``nonlinear.path_solve``,
+  its end rings held as the rig holds them).  Every unit carries the same force;
+  unit ``i`` is the unit curve with its force scaled by ``strengths`` (evenly over
+  +-``spread``/2: a hand-folded spring's layers are not identical, so they give
+  way one by one).  ``chain`` builds the equilibrium path with the weakest unit
+  giving way first, and ``record`` keeps what displacement control records of
+  it: a drop at one stroke where a unit snaps, then the next stable branch.  A
+  unit whose own path turns back in stroke (a snap-back of the unit) ends the
+  record there: following it needs arc-length continuation, not yet built, and
+  ``stopped`` says so.
+* **The scale.** The path's mesh is coarse and the unit's end rings are held
+  where the spring's inner rings are free, so each layer's record is scaled in
+  force so that its tangent at rest is the model's small-strain K of the whole
+  layer on the model's mesh (``PhysicsModel.solve``; its discretisation is the
+  model's).  The virtual test's slope therefore equals the tangent K in the
+  small-stroke limit; what the test adds is where the curve leaves the line.
+  Both the scale and the unscaled tangent are reported.
+* **The fit** (``hookean_fit``): the rule a test engineer applies to a recorded
+  curve, ``RULE``: from rest, the longest stretch over which the least-squares
+  line has R^2 >= ``R2_MIN`` and no point lies farther from it than
+  ``DEVIATION`` of the stretch's largest force; K is that line's slope, reported
+  with the stretch as a share of the travel (rest length to solid) and its R^2,
+  beside the tangent at rest.  The test stops at ``FORCE_LIMIT_N`` or when the
+  record ends.
+* **A mount** (``mount_stiffness``, N/m, never the default) adds a linear
+  compliance in series: exactly ``1/K = 1/K_body + 1/K_mount`` on a linear body.
+
+Units: mm, N, N/m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from ...errors import SpecError
+
+FORCE_LIMIT_N = 40.0       # the paper's test stopped at 40 N or when the layers stacked
+R2_MIN = 0.998             # the fitted stretch is a straight line to this R^2 ...
+DEVIATION = 0.03           # ... and no point is farther from it than 3 % of the stretch's largest force
+FIRST_STEP = 1e-3          # of the unit's travel: the path's first step, so the record starts on the tangent
+MIN_POINTS = 4             # recorded points (rest included) a fit needs
+SNAP_DROP = 0.01           # a drop at one stroke of over 1 % of the force is a snap
+STRENGTH_SPREAD = 0.04     # units' force scale spans +-2 %: layers that do not give way at once
+RULE = (f"longest stretch from rest where the least-squares line has R^2 >= {R2_MIN} and no point is off it by more "
+        f"than {DEVIATION:.0%} of the stretch's largest force; K = its slope")
+
+
+@dataclass(frozen=True)
+class HookeanFit:
+    """The linear fit over the Hookean region of a recorded curve."""
+
+    slope: float            # N/m
+    intercept: float        # N
+    end_stroke: float       # mm, where the Hookean stretch ends
+    travel: float           # mm, rest length to solid
+    r_squared: float
+    points: int             # recorded points in the stretch (rest included)
+
+    @property
+    def fraction(self) -> float:
+        return self.end_stroke / self.travel
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"stiffness_N_per_m": self.slope, "intercept_N": self.intercept,
+                "hookean_end_stroke_mm": self.end_stroke, "hookean_fraction_of_travel": self.fraction,
+                "r_squared": self.r_squared, "points": self.points, "rule": RULE}
+
+
+def hookean_fit(strokes: Any, forces: Any, travel: float) -> HookeanFit:
+    """K as the slope of the line over the Hookean region of a recorded curve (``RULE``); strokes mm from 0,
+    forces N.  The stretch is a prefix of the record: a curve that is Hookean again later does not count."""
+    s, f = np.asarray(strokes, dtype=float), np.asarray(forces, dtype=float)
+    if s.shape != f.shape or s.ndim != 1 or not np.all(np.isfinite(s) & np.isfinite(f)):
+        raise SpecError("curve", "needs strokes and forces of one length, finite", "a recorded path")
+    back = np.flatnonzero(np.diff(s) <= 0)          # a snap (a drop at one stroke) ends any Hookean stretch
+    if len(back):
+        s, f = s[: back[0] + 1], f[: back[0] + 1]
+    if len(s) < MIN_POINTS:
+        raise SpecError("curve", f"needs at least {MIN_POINTS} points of increasing stroke from rest",
+                        "a finer record of the first part of the stroke")
+    best = None
+    for k in range(MIN_POINTS, len(s) + 1):
+        x, y = s[:k], f[:k]
+        slope, intercept = np.polyfit(x, y, 1)
+        fitted = slope * x + intercept
+        ss_tot = float(np.sum((y - y.mean()) ** 2))
+        r2 = 1.0 - float(np.sum((y - fitted) ** 2)) / ss_tot if ss_tot > 0 else 0.0
+        off = float(np.abs(y - fitted).max())
+        if r2 >= R2_MIN and off <= DEVIATION * float(np.abs(y).max()):
+            best = HookeanFit(slope=float(slope) * 1000.0, intercept=float(intercept), end_stroke=float(x[-1]),
+                              travel=float(travel), r_squared=r2, points=k)
+        elif best is not None:
+            break
+    if best is None:
+        raise SpecError("curve", f"has no Hookean stretch from rest (R^2 >= {R2_MIN} over {MIN_POINTS} points)",
+                        "a finer record of the first part of the stroke")
+    return best
+
+
+@dataclass(frozen=True)
+class UnitCurve:
+    """One unit's recorded path split into its branches: rising to the first force maximum (I), falling to
+    the valley after it (II), rising again as the plies meet (III).  Strokes mm, forces N."""
+
+    strokes: np.ndarray
+    forces: np.ndarray
+    peak: int                 # index of the first force maximum (the last point if the force never falls)
+    valley: int               # index of the lowest force after it
+
+    @classmethod
+    def of(cls, strokes: Any, forces: Any) -> UnitCurve:
+        s, f = np.asarray(strokes, dtype=float), np.asarray(forces, dtype=float)
+        keep = np.concatenate([[True], np.diff(s) > 0])       # a record: stroke strictly increasing
+        s, f = s[keep], f[keep]
+        if len(s) < 2 or not f[1] > 0:
+            raise SpecError("curve", "needs a rising start from rest", "a recorded path")
+        drop = np.flatnonzero(np.diff(f) <= 0)
+        peak = int(drop[0]) if len(drop) else len(s) - 1
+        valley = peak + int(np.argmin(f[peak:]))
+        return cls(s, f, peak, valley)
+
+    @property
+    def peaked(self) -> bool:
+        return self.peak < len(self.strokes) - 1
+
+    def rising(self, force: np.ndarray) -> np.ndarray:
+        """Branch I: the stroke at ``force`` (<= the peak force)."""
+        return np.interp(force, self.forces[: self.peak + 1], self.strokes[: self.peak + 1])
+
+    def restiffened(self, force: np.ndarray) -> np.ndarray:
+        """Branch III: the first stroke past the valley where the force reaches ``force`` (or the record's end)."""
+        f = np.maximum.accumulate(self.forces[self.valley:])
+        return np.interp(force, f, self.strokes[self.valley:])
+
+
+@dataclass(frozen=True)
+class Chain:
+    """The displacement-controlled record of units in series (see module doc): strokes mm, forces N."""
+
+    strokes: np.ndarray
+    forces: np.ndarray
+    units: int
+    spread: float
+    collapsed: int              # units that gave way within the record
+    stopped: str
+
+    @property
+    def snaps(self) -> int:
+        """Drops at one stroke of more than ``SNAP_DROP`` of the force in the record (a unit snapping through;
+        smaller ones are the polyline of the unit's path turning at its peak)."""
+        return len(snap_indices(self.strokes, self.forces))
+
+
+def snap_indices(strokes: np.ndarray, forces: np.ndarray) -> np.ndarray:
+    """Indices i of the record where it drops at one stroke from point i by more than ``SNAP_DROP``."""
+    ds, df = np.diff(strokes), np.diff(forces)
+    return np.flatnonzero((ds == 0) & (df < -SNAP_DROP * np.abs(forces[:-1])))
+
+
+def strengths(units: int, spread: float) -> np.ndarray:
+    """Force scale of each unit, weakest first, evenly over +-spread/2."""
+    return 1.0 + spread * (np.arange(units) / max(units - 1, 1) - 0.5)
+
+
+def chain(strokes: Any, forces: Any, units: int, spread: float = STRENGTH_SPREAD,
+          force_limit: float = FORCE_LIMIT_N, samples: int = 120) -> Chain:
+    """``units`` copies of one unit curve in series under displacement control (see module doc).
+
+    The equilibrium path is built with the weakest unit giving way first and each unit staying on its branch
+    while the branch exists (maximal delay): while unit k falls along its branch II, units before it sit on
+    branch III (or back on I if the force falls below their valley), units after it on branch I.  The
+    machine records that path where its stroke passes every earlier stroke; where the path turns back (a
+    snap-back of the chain), the record drops at one stroke to where the path passes it again."""
+    if isinstance(units, bool) or not isinstance(units, int) or units < 1:
+        raise SpecError("units", f"= {units!r} must be a whole number >= 1", "units = 8")
+    if not 0 <= spread < 1:
+        raise SpecError("spread", f"= {spread:g} must be in [0, 1)", f"spread = {STRENGTH_SPREAD}")
+    u = UnitCurve.of(strokes, forces)
+    w = strengths(units, spread)
+    f_peak = float(u.forces[u.peak])
+    f_valley = float(u.forces[u.valley])
+    path_s: list[np.ndarray] = []
+    path_f: list[np.ndarray] = []
+
+    def total(force: np.ndarray, k: int, own: np.ndarray | None) -> np.ndarray:
+        """Chain stroke at ``force`` with unit k at its own stroke ``own`` (None: k is on branch I too)."""
+        s = np.zeros_like(force)
+        for j in range(units):
+            x = force / w[j]
+            if own is not None and j == k:
+                s = s + own
+            elif j < k:
+                s = s + np.where(x >= f_valley, u.restiffened(x), u.rising(np.minimum(x, f_peak)))
+            else:
+                s = s + u.rising(np.minimum(x, f_peak))
+        return s
+
+    # phase 0: every unit on branch I up to the weakest unit's peak
+    force = np.linspace(0.0, w[0] * f_peak, samples)
+    path_s.append(total(force, 0, None))
+    path_f.append(force)
+    collapsed = 0
+    ended = "no unit reached a force maximum within its record (stacked, or the unit's solve stopped)"
+    for k in range(units if u.peaked else 0):
+        # unit k walks its record past the peak; the others follow the force
+        own = u.strokes[u.peak:]
+        f = w[k] * u.forces[u.peak:]
+        nxt = w[k + 1] * f_peak if k + 1 < units else np.inf
+        past = np.flatnonzero((np.arange(len(f)) >= u.valley - u.peak) & (f >= nxt))
+        if len(past):                                          # the next unit's peak comes: hand over there
+            own, f = own[: past[0] + 1], f[: past[0] + 1]
+            own[-1] = float(u.restiffened(np.array([nxt / w[k]]))[0])
+            f[-1] = nxt
+        path_s.append(total(f, k, own))
+        path_f.append(f)
+        collapsed += 1
+        if not len(past):
+            ended = ("every unit gave way; the record ends where the unit's does" if k + 1 == units else
+                     f"unit {k + 1}'s record ended before the next unit's peak: the chain stops there")
+            break
+    s_all, f_all = np.concatenate(path_s), np.concatenate(path_f)
+    rec_s, rec_f = record(s_all, f_all)
+    stopped = ended
+    over = np.flatnonzero(rec_f > force_limit)
+    if len(over):
+        i = int(over[0])
+        s_cut = float(np.interp(force_limit, [rec_f[i - 1], rec_f[i]], [rec_s[i - 1], rec_s[i]]))
+        rec_s, rec_f = np.append(rec_s[:i], s_cut), np.append(rec_f[:i], force_limit)
+        stopped = f"force reached the test's {force_limit:g} N"
+    return Chain(strokes=rec_s, forces=rec_f, units=units, spread=spread, collapsed=collapsed, stopped=stopped)
+
+
+def record(strokes: np.ndarray, forces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """What displacement control records of an equilibrium path: the points where the stroke passes every
+    earlier one; across a stretch where the path turns back, a drop at one stroke to where it passes again."""
+    out_s, out_f = [float(strokes[0])], [float(forces[0])]
+    top = float(strokes[0])
+    behind = False                                             # the path is back inside the record
+    for i in range(1, len(strokes)):
+        s, f = float(strokes[i]), float(forces[i])
+        if s <= top:
+            behind = behind or not (s == top and f == out_f[-1])     # a repeated point is not a turn
+            continue
+        prev_s, prev_f = float(strokes[i - 1]), float(forces[i - 1])
+        if behind:                                             # the path passes the record again: a snap
+            behind = False
+            f_cross = prev_f + (f - prev_f) * (top - prev_s) / (s - prev_s)
+            out_s.append(top)
+            out_f.append(f_cross)
+        out_s.append(s)
+        out_f.append(f)
+        top = s
+    return np.array(out_s), np.array(out_f)
+
+
+@dataclass(frozen=True)
+class VirtualTest:
+    """The paper's test of one design, done virtually: the recorded curve and its fit."""
+
+    fit: HookeanFit
+    strokes: np.ndarray                  # mm, the recorded curve of the whole design
+    forces: np.ndarray                   # N
+    raw_tangent: float                   # N/m: the chain's tangent at rest on the path's mesh, before scaling
+    model_stiffness: float               # N/m: the model's small-strain K of the whole design = the record's
+                                         # tangent at rest (each layer's forces are scaled to it)
+    level: int
+    unit_layers: int
+    spread: float
+    stopped: str
+    mount_stiffness: float | None = None
+    parts: dict[str, Any] = field(default_factory=dict)     # per layer: its unit path and chain
+    seconds: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"protocol": "paper", "force_limit_N": FORCE_LIMIT_N, **self.fit.to_dict(),
+                "tangent_at_rest_N_per_m": self.model_stiffness, "unscaled_chain_tangent_N_per_m": self.raw_tangent,
+                "travel_mm": self.fit.travel, "reached_stroke_mm": float(self.strokes[-1]),
+                "stopped": self.stopped, "mount_stiffness_N_per_m": self.mount_stiffness,
+                "chain": {"unit_layers": self.unit_layers, "strength_spread": self.spread, "level": self.level,
+                          "parts": self.parts},
+                "curve": {"stroke_mm": self.strokes.tolist(), "force_N": self.forces.tolist()},
+                "seconds": self.seconds}
+
+
+def unit_spec(spec, unit_layers: int):
+    """The unit of the chain: the spec with ``unit_layers`` layers (it must divide the spring's)."""
+    if isinstance(unit_layers, bool) or not isinstance(unit_layers, int) or unit_layers < 1 \
+            or spec.n_layers % unit_layers:
+        raise SpecError("unit_layers", f"= {unit_layers!r} must divide the spring's {spec.n_layers} layers",
+                        "unit_layers = 1")
+    return replace(spec, n_layers=unit_layers)
+
+
+def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, spread: float = STRENGTH_SPREAD,
+                 mount_stiffness: float | None = None, progress=None) -> VirtualTest:
+    """The paper's test of a single or double design on the physics model (see module doc)."""
+    import time
+
+    from ..curve import stack_height
+    from .model import PhysicsModel, sheet_for
+    from .nonlinear import path_solve
+
+    if mount_stiffness is not None and not (isinstance(mount_stiffness, (int, float)) and mount_stiffness > 0
+                                            and math.isfinite(mount_stiffness)):
+        raise SpecError("mount_stiffness", f"= {mount_stiffness!r} must be a number of N/m > 0",
+                        "mount_stiffness = 2000")
+    t0 = time.perf_counter()
+    model = model or PhysicsModel()
+    parts = design.parts() if hasattr(design, "parts") else {"single": design}
+    first = next(iter(parts.values()))
+    travel = first.geometry.rest_length - stack_height(design)
+    records, facts = [], {}
+    raw_tangent = model_k = 0.0
+    for name, spec in parts.items():
+        unit = unit_spec(spec, unit_layers)
+        unit_travel = unit.geometry.rest_length - stack_height(unit)
+        path = path_solve(unit, level, sheet_for(spec, model.sheet), unit_travel, contact=True, strict=False,
+                          steps=40, progress=progress, first_step=unit_travel * FIRST_STEP)
+        if len(path.points) < MIN_POINTS:
+            raise SpecError("protocol", f"the {name} layer's unit path stopped after {path.reached:.3g} mm: "
+                            f"{path.stopped or 'too few points'}", "a finer path level")
+        units = spec.n_layers // unit_layers
+        c = chain(path.strokes, path.forces, units, spread, force_limit=math.inf)
+        tangent = path.initial_stiffness / float(np.sum(1.0 / strengths(units, spread)))
+        k_model = model.solve(spec).stiffness
+        scale = k_model / tangent
+        records.append((c.strokes, c.forces * scale, c.stopped))
+        raw_tangent += tangent
+        model_k += k_model
+        facts[name] = {"units": units, "force_scale": scale, "chain_tangent_N_per_m": tangent,
+                       "model_small_strain_N_per_m": k_model,
+                       "unit_path": {"reached_mm": path.reached, "target_mm": unit_travel, "stopped": path.stopped,
+                                     "seconds": path.seconds, "mesh": path.mesh,
+                                     "limit_point": None if path.limit_point is None else
+                                     {"stroke_mm": path.limit_point[0], "force_N": path.limit_point[1] * scale}},
+                       "units_collapsed": c.collapsed, "snaps": c.snaps, "stopped": c.stopped}
+    strokes, forces, stopped = _in_parallel(records)
+    if mount_stiffness is not None:
+        strokes = with_mount(strokes, forces, mount_stiffness)
+        model_k = 1.0 / (1.0 / model_k + 1.0 / mount_stiffness)
+    fit = hookean_fit(strokes, forces, travel)
+    return VirtualTest(fit=fit, strokes=strokes, forces=forces, raw_tangent=raw_tangent,
+                       model_stiffness=model_k, level=level, unit_layers=unit_layers, spread=spread,
+                       stopped=stopped, mount_stiffness=mount_stiffness, parts=facts,
+                       seconds=time.perf_counter() - t0)
+
+
+def with_mount(strokes: np.ndarray, forces: np.ndarray, mount_stiffness: float) -> np.ndarray:
+    """The record's strokes with a linear mount (N/m) in series: it carries the same force and adds F/K_mount."""
+    return np.asarray(strokes, dtype=float) + np.asarray(forces, dtype=float) / mount_stiffness * 1000.0
+
+
+def _in_parallel(records: list[tuple[np.ndarray, np.ndarray, str]]) -> tuple[np.ndarray, np.ndarray, str]:
+    """Layers of a concentric pair share the stroke, so their forces add up to the first record's end; the
+    test stops at ``FORCE_LIMIT_N``."""
+    if len(records) == 1:
+        stroke, force, stopped = records[0]
+    else:
+        end, _, stopped = min(records, key=lambda r: float(r[0][-1]))
+        stroke = np.unique(np.concatenate([s[s <= end[-1]] for s, _, _ in records]))
+        force = np.sum([np.interp(stroke, s, f) for s, f, _ in records], axis=0)
+    over = np.flatnonzero(force > FORCE_LIMIT_N)
+    if len(over):
+        i = int(over[0])
+        cut = float(np.interp(FORCE_LIMIT_N, [force[i - 1], force[i]], [stroke[i - 1], stroke[i]]))
+        stroke, force = np.append(stroke[:i], cut), np.append(force[:i], FORCE_LIMIT_N)
+        stopped = f"force reached the test's {FORCE_LIMIT_N:g} N"
+    return stroke, force, stopped
+
+
+__all__ = ["FORCE_LIMIT_N", "RULE", "Chain", "HookeanFit", "UnitCurve", "VirtualTest", "chain", "hookean_fit",
+           "record", "snap_indices", "strengths", "virtual_test", "with_mount"]
