@@ -174,3 +174,20 @@ def test_bad_protocol_input_is_one_line_and_exit_2(args, name):
     assert res.exit_code == 2, res.output
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and ("--" + name.replace("_", "-")) in lines[0], res.stderr
+
+
+def test_the_api_reports_the_same_virtual_test(paper_test):
+    from fastapi.testclient import TestClient
+
+    from rebo_fold.server import create_app
+
+    report, _ = paper_test
+    with TestClient(create_app()) as client:
+        reply = client.post("/api/stiffness", json={"n_layers": 2, "cone_angle_deg": 45, "model": "physics",
+                                                    "protocol": "paper"})
+        assert reply.status_code == 200, reply.text
+        t = reply.json()["report"]["protocol"]
+        assert t["stiffness_N_per_m"] == pytest.approx(report["protocol"]["stiffness_N_per_m"], rel=1e-12)
+        assert t["curve"] == report["protocol"]["curve"]
+        bad = client.post("/api/stiffness", json={"n_layers": 2, "model": "physics", "path_level": 2})
+        assert bad.status_code in (400, 422) and "path_level" in bad.text

@@ -130,6 +130,7 @@ def _root(
 # Command modules register themselves on import (each keeps its imports lazy).
 from . import (  # noqa: E402, F401
     build_cmds,
+    calibrate_cmds,
     fold_cmds,
     juggler_cmds,
     pattern_cmds,

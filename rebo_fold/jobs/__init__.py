@@ -18,6 +18,8 @@ job                     what it makes
 ``trajectory``          circle or waypoint motor commands (+ plot, CSV)
 ``juggle``              bounce-by-bounce juggling, fixed point, basin (+ plots, CSV)
 ``sweep``               a study over spec and sheet parameters on Dask: Parquet table (+ CSV, plots)
+``calibrate``           a sheet file fitted to a lab's own force-stroke tests
+``calibration_plan``    the cut files, specimen specs and test plan of a calibration kit
 ======================  ==========================================================
 """
 
@@ -32,6 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .folded import fold, preview
     from .hardware import robot
     from .juggler import juggle, trajectory, workspace
+    from .lab import calibrate, calibration_plan
     from .spring import design, stiffness
     from .study import sweep
 
@@ -40,10 +43,11 @@ _JOBS = {
     "info": "flat", "presets": "flat", "pattern": "flat", "fold": "folded", "preview": "folded",
     "stiffness": "spring", "design": "spring", "build": "fabricate", "robot": "hardware",
     "workspace": "juggler", "trajectory": "juggler", "juggle": "juggler", "sweep": "study",
+    "calibrate": "lab", "calibration_plan": "lab",
 }
 
-__all__ = ["build", "design", "fold", "info", "juggle", "pattern", "presets", "preview", "robot", "stiffness",
-           "sweep", "trajectory", "workspace"]
+__all__ = ["build", "calibrate", "calibration_plan", "design", "fold", "info", "juggle", "pattern", "presets",
+           "preview", "robot", "stiffness", "sweep", "trajectory", "workspace"]
 
 
 def __getattr__(name: str) -> Any:

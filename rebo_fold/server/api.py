@@ -224,15 +224,18 @@ def _stiffness(body: StiffnessIn, request: Request) -> JobResult[Any]:
     model = _model(body.model, body.calibration)
     inputs = {"design": design.to_dict(), "model": body.model,
               "calibration": body.calibration.model_dump() if body.calibration else None,
-              "springs": body.springs, "stacked": body.stacked, "hookean": body.hookean_fraction, "plot": body.plot}
+              "springs": body.springs, "stacked": body.stacked, "hookean": body.hookean_fraction, "plot": body.plot,
+              "protocol": body.protocol, "path_level": body.path_level}
 
     def call() -> JobResult[Any]:
         if not body.plot:
             return jobs.stiffness(design, model=model, springs=body.springs, stacked=body.stacked,
-                                  hookean_fraction=body.hookean_fraction)
+                                  hookean_fraction=body.hookean_fraction, protocol=body.protocol,
+                                  path_level=body.path_level)
         with PYPLOT:
             return jobs.stiffness(design, model=model, springs=body.springs, stacked=body.stacked,
-                                  hookean_fraction=body.hookean_fraction, plot=True)
+                                  hookean_fraction=body.hookean_fraction, plot=True, protocol=body.protocol,
+                                  path_level=body.path_level)
 
     return run(request, "stiffness", inputs, call)
 

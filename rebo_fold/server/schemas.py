@@ -15,7 +15,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..choices import DesignKind, FoldFormat, Part, PatternFormat, Profile, View
+from ..choices import DesignKind, FoldFormat, Part, PatternFormat, Profile, Protocol, View
 from ..pattern.spec import ThetaRule
 from .fields import spec_fields_of
 
@@ -110,6 +110,9 @@ class StiffnessIn(DesignIn):
     hookean_fraction: Float | None = Field(None, description="Share of the stroke to solid that is Hookean.")
     curve_points: Int = Field(101, ge=2, le=2001, description="Samples of the force-stroke curve returned.")
     plot: bool = Field(False, description="Also render the force-stroke PNG (like --plot FILE.png).")
+    protocol: Protocol | None = Field(None, description="'paper': also run the paper's compression test "
+                                      "virtually (physics model; like --protocol paper; tens of seconds).")
+    path_level: Int = Field(1, description="Mesh level of the virtual test's unit paths (like --path-level).")
 
 
 class DesignTargetIn(Request):

@@ -119,6 +119,7 @@ class PhysicsResult:
     levels: tuple[LevelSolve, ...]
     seam: bool = True
     flags: tuple[str, ...] = ()
+    body_stiffness: float = 0.0           # N/m of the folded sheet alone (= stiffness unless the sheet has ends)
 
     @property
     def finest(self) -> LevelSolve:
@@ -156,7 +157,8 @@ class PhysicsResult:
         return out
 
     def to_dict(self) -> dict[str, Any]:
-        return {"stiffness_N_per_m": self.stiffness, "discretisation": self.discretisation(),
+        return {"stiffness_N_per_m": self.stiffness, "body_stiffness_N_per_m": self.body_stiffness,
+                "end_compliance_mm_per_N": self.sheet.end_compliance, "discretisation": self.discretisation(),
                 "convergence": self.convergence(), "energy_split": self.energy_split,
                 "energy_detail_N_mm": self.finest.energy,
                 "rig": self.rig.describe(), "twist_rad_per_mm": self.finest.twist_per_mm,
@@ -187,8 +189,12 @@ def layer_stiffness(spec: ReboSpec, sheet: Sheet | str | None = None, *, level: 
         levels = (_solve_level(spec, mech.key(), int(lv), rig, seam),)
         k = levels[0].stiffness
         method = f"level {int(lv)}"
+    body = float(k)
+    if mech.end_compliance > 0:          # a lab's measured ends, in series with the folded sheet
+        k = 1.0 / (1.0 / body + mech.end_compliance / 1000.0)
+        flags.append(f"ends: {mech.end_compliance:.3g} mm/N in series (sheet '{base.name}'), body {body:.1f} N/m")
     return PhysicsResult(spec=spec, sheet=mech, rig=rig, stiffness=float(k), method=method, levels=levels,
-                         seam=seam, flags=tuple(flags))
+                         seam=seam, flags=tuple(flags), body_stiffness=body)
 
 
 # -- the StiffnessModel plug-in ---------------------------------------------------

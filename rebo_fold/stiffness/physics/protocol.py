@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -99,11 +100,9 @@ def hookean_fit(strokes: Any, forces: Any, travel: float) -> HookeanFit:
         ss_tot = float(np.sum((y - y.mean()) ** 2))
         r2 = 1.0 - float(np.sum((y - fitted) ** 2)) / ss_tot if ss_tot > 0 else 0.0
         off = float(np.abs(y - fitted).max())
-        if r2 >= R2_MIN and off <= DEVIATION * float(np.abs(y).max()):
+        if r2 >= R2_MIN and off <= DEVIATION * float(np.abs(y).max()):      # the longest such stretch wins
             best = HookeanFit(slope=float(slope) * 1000.0, intercept=float(intercept), end_stroke=float(x[-1]),
                               travel=float(travel), r_squared=r2, points=k)
-        elif best is not None:
-            break
     if best is None:
         raise SpecError("curve", f"has no Hookean stretch from rest (R^2 >= {R2_MIN} over {MIN_POINTS} points)",
                         "a finer record of the first part of the stroke")
@@ -304,14 +303,24 @@ def unit_spec(spec, unit_layers: int):
     return replace(spec, n_layers=unit_layers)
 
 
+@lru_cache(maxsize=16)
+def unit_path(unit, level: int, sheet, travel: float):
+    """The unit's nonlinear path with ply contact to ``travel`` mm (kept: springs of 2, 4 and 8 layers of one
+    geometry share it)."""
+    from .nonlinear import path_solve
+
+    return path_solve(unit, level, sheet, travel, contact=True, strict=False, steps=40,
+                      first_step=travel * FIRST_STEP)
+
+
 def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, spread: float = STRENGTH_SPREAD,
-                 mount_stiffness: float | None = None, progress=None) -> VirtualTest:
-    """The paper's test of a single or double design on the physics model (see module doc)."""
+                 mount_stiffness: float | None = None, force_limit: float = FORCE_LIMIT_N) -> VirtualTest:
+    """The paper's test of a single or double design on the physics model (see module doc); ``force_limit``
+    (N) is where the test stops (``math.inf``: only when the record ends, for a caller that rescales it)."""
     import time
 
     from ..curve import stack_height
     from .model import PhysicsModel, sheet_for
-    from .nonlinear import path_solve
 
     if mount_stiffness is not None and not (isinstance(mount_stiffness, (int, float)) and mount_stiffness > 0
                                             and math.isfinite(mount_stiffness)):
@@ -327,27 +336,30 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     for name, spec in parts.items():
         unit = unit_spec(spec, unit_layers)
         unit_travel = unit.geometry.rest_length - stack_height(unit)
-        path = path_solve(unit, level, sheet_for(spec, model.sheet), unit_travel, contact=True, strict=False,
-                          steps=40, progress=progress, first_step=unit_travel * FIRST_STEP)
+        path = unit_path(unit, level, sheet_for(spec, model.sheet).replace(end_compliance=0.0), unit_travel)
         if len(path.points) < MIN_POINTS:
             raise SpecError("protocol", f"the {name} layer's unit path stopped after {path.reached:.3g} mm: "
                             f"{path.stopped or 'too few points'}", "a finer path level")
         units = spec.n_layers // unit_layers
         c = chain(path.strokes, path.forces, units, spread, force_limit=math.inf)
         tangent = path.initial_stiffness / float(np.sum(1.0 / strengths(units, spread)))
-        k_model = model.solve(spec).stiffness
-        scale = k_model / tangent
-        records.append((c.strokes, c.forces * scale, c.stopped))
+        result = model.solve(spec)
+        k_model = result.stiffness
+        scale = result.body_stiffness / tangent
+        forces = c.forces * scale
+        ends = result.sheet.end_compliance          # the sheet's measured ends, in series with this layer
+        records.append((c.strokes + forces * ends, forces, c.stopped))
         raw_tangent += tangent
         model_k += k_model
         facts[name] = {"units": units, "force_scale": scale, "chain_tangent_N_per_m": tangent,
+                       "end_compliance_mm_per_N": ends,
                        "model_small_strain_N_per_m": k_model,
                        "unit_path": {"reached_mm": path.reached, "target_mm": unit_travel, "stopped": path.stopped,
                                      "seconds": path.seconds, "mesh": path.mesh,
                                      "limit_point": None if path.limit_point is None else
                                      {"stroke_mm": path.limit_point[0], "force_N": path.limit_point[1] * scale}},
                        "units_collapsed": c.collapsed, "snaps": c.snaps, "stopped": c.stopped}
-    strokes, forces, stopped = _in_parallel(records)
+    strokes, forces, stopped = _in_parallel(records, force_limit)
     if mount_stiffness is not None:
         strokes = with_mount(strokes, forces, mount_stiffness)
         model_k = 1.0 / (1.0 / model_k + 1.0 / mount_stiffness)
@@ -363,23 +375,32 @@ def with_mount(strokes: np.ndarray, forces: np.ndarray, mount_stiffness: float) 
     return np.asarray(strokes, dtype=float) + np.asarray(forces, dtype=float) / mount_stiffness * 1000.0
 
 
-def _in_parallel(records: list[tuple[np.ndarray, np.ndarray, str]]) -> tuple[np.ndarray, np.ndarray, str]:
+def _in_parallel(records: list[tuple[np.ndarray, np.ndarray, str]], force_limit: float = FORCE_LIMIT_N
+                 ) -> tuple[np.ndarray, np.ndarray, str]:
     """Layers of a concentric pair share the stroke, so their forces add up to the first record's end; the
-    test stops at ``FORCE_LIMIT_N``."""
+    test stops at ``force_limit``."""
     if len(records) == 1:
         stroke, force, stopped = records[0]
     else:
         end, _, stopped = min(records, key=lambda r: float(r[0][-1]))
         stroke = np.unique(np.concatenate([s[s <= end[-1]] for s, _, _ in records]))
         force = np.sum([np.interp(stroke, s, f) for s, f, _ in records], axis=0)
-    over = np.flatnonzero(force > FORCE_LIMIT_N)
-    if len(over):
-        i = int(over[0])
-        cut = float(np.interp(FORCE_LIMIT_N, [force[i - 1], force[i]], [stroke[i - 1], stroke[i]]))
-        stroke, force = np.append(stroke[:i], cut), np.append(force[:i], FORCE_LIMIT_N)
-        stopped = f"force reached the test's {FORCE_LIMIT_N:g} N"
+    if force.max() > force_limit:
+        stopped = f"force reached the test's {force_limit:g} N"
+    stroke, force = stop_at(stroke, force, force_limit)
     return stroke, force, stopped
 
 
+def stop_at(stroke: np.ndarray, force: np.ndarray, force_limit: float = FORCE_LIMIT_N
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """The record up to where the force first passes ``force_limit`` (the test stops there)."""
+    over = np.flatnonzero(force > force_limit)
+    if not len(over):
+        return stroke, force
+    i = int(over[0])
+    cut = float(np.interp(force_limit, [force[i - 1], force[i]], [stroke[i - 1], stroke[i]]))
+    return np.append(stroke[:i], cut), np.append(force[:i], force_limit)
+
+
 __all__ = ["FORCE_LIMIT_N", "RULE", "Chain", "HookeanFit", "UnitCurve", "VirtualTest", "chain", "hookean_fit",
-           "record", "snap_indices", "strengths", "virtual_test", "with_mount"]
+           "record", "snap_indices", "stop_at", "strengths", "virtual_test", "with_mount"]

@@ -41,6 +41,7 @@ BOUNDS = {
     "crease_width": (0.001, 20.0),
     "crease_factor": (1e-4, 100.0),
     "density": (1.0, 25_000.0),
+    "end_compliance": (0.0, 10.0),        # mm/N: 0 (ends as held) .. a spring of 100 N/m in series
 }
 
 
@@ -56,6 +57,9 @@ class Sheet:
     density: float = 1000.0
     name: str = "user sheet"
     source: str = ""
+    # mm/N in series with each layer: what a lab's own ends and mounting add (``rebo calibrate`` fits it from
+    # specimens of several layer counts).  0 for every preset: the mechanics does not yet explain it.
+    end_compliance: float = 0.0
 
     def __post_init__(self) -> None:
         for key, (lo, hi) in BOUNDS.items():
@@ -106,7 +110,7 @@ class Sheet:
     def from_mapping(cls, data: Mapping[str, Any], name: str = "user sheet") -> Sheet:
         fields = {f.name for f in dataclasses.fields(cls)}
         aliases = {"E": "E_MPa", "E_GPa": None, "t": "thickness", "poisson": "nu", "w_c": "crease_width",
-                   "grammage_gsm": None}
+                   "grammage_gsm": None, "end_compliance_mm_per_N": "end_compliance"}
         clean: dict[str, Any] = {"name": name}
         for key, value in data.items():
             if key == "E_GPa":
@@ -159,7 +163,8 @@ def sheet_preset(name: str) -> Sheet:
 
 def load_sheet(path: str | Path) -> Sheet:
     """A sheet from a TOML file: ``E_MPa`` (or ``E_GPa``), ``nu``, ``thickness``, ``crease_width``,
-    optional ``crease_factor``, ``density`` (kg/m^3) or ``grammage_gsm``, ``name``."""
+    optional ``crease_factor``, ``density`` (kg/m^3) or ``grammage_gsm``, ``end_compliance_mm_per_N``,
+    ``name``."""
     from ...tomlfile import read_toml, table
 
     path = Path(path)

@@ -1,0 +1,71 @@
+"""The paper's test done virtually, and calibration from a lab's tests: print a table; never asserts on time.
+
+Run: python benchmarks/bench_protocol.py
+Goals (issue 18): the 8-layer virtual test under 1 minute at the coarse level and under 10 minutes at a finer
+one; the chain of one-layer units against a full three-layer path; `rebo calibrate` on three tests.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from timing import timed
+
+from rebo_fold.stiffness.physics import calibration
+from rebo_fold.stiffness.physics.model import PhysicsModel
+from rebo_fold.stiffness.physics.protocol import FIRST_STEP, chain, hookean_fit, unit_path, virtual_test
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def main() -> None:
+    model = PhysicsModel()
+    sheet = model.sheet
+    rows = []
+    for level, goal in ((1, 60.0), (2, 600.0)):
+        unit_path.cache_clear()
+        t, vt = timed(lambda level=level: virtual_test(calibration.specimen(45.0), model, level=level), repeat=1)
+        rows.append((f"virtual test, 8-layer specimen 45 deg, level {level}", t, goal,
+                     f"K {vt.fit.slope:.0f} N/m over {vt.fit.fraction:.0%} (tangent {vt.model_stiffness:.0f}); "
+                     f"{vt.stopped}"))
+    # the chain of one-layer units against the full three-layer path, both on level 1, unscaled
+    three = calibration.specimen(45.0).replace(n_layers=3)
+    unit_path.cache_clear()
+    t1, one = timed(lambda: unit_path(three.replace(n_layers=1), 1, sheet, 8.8), repeat=1)
+    c = chain(one.strokes, one.forces, 3, spread=0.0, force_limit=math.inf)
+    from rebo_fold.stiffness.physics.nonlinear import path_solve
+
+    travel = 3 * 8.8
+    t3, full = timed(lambda: path_solve(three, 1, sheet, travel, contact=True, strict=False, steps=60,
+                                        first_step=travel * FIRST_STEP), repeat=1)
+    fit_c = hookean_fit(c.strokes, c.forces, travel)
+    fit_f = hookean_fit(full.strokes[: full.monotone], full.forces[: full.monotone], travel)
+    peak_c = float(c.forces.max())
+    peak_f = full.limit_point[1] if full.limit_point else float(full.forces.max())
+    rows.append(("chain of 3 one-layer units (level 1)", t1, None,
+                 f"tangent {one.initial_stiffness / 3:.0f} N/m, Hookean K {fit_c.slope:.0f} over "
+                 f"{fit_c.fraction:.0%}, first peak {peak_c:.1f} N"))
+    rows.append((f"full three-layer path (level 1, {full.mesh['dofs']} DOFs)", t3, None,
+                 f"tangent {full.initial_stiffness:.0f} N/m, Hookean K {fit_f.slope:.0f} over {fit_f.fraction:.0%}, "
+                 f"first peak {peak_f:.1f} N; chain/full: tangent "
+                 f"{one.initial_stiffness / 3 / full.initial_stiffness:.2f}, peak {peak_c / peak_f:.2f}"))
+    tests = [EXAMPLES / "lab_tests" / f"n{n}.csv" for n in (1, 2, 4)]
+    if all(p.is_file() for p in tests):
+        from rebo_fold import jobs
+
+        unit_path.cache_clear()
+        t, res = timed(lambda: jobs.calibrate(tests), repeat=1)
+        cal = res.report["calibration"]
+        rows.append(("rebo calibrate, 3 synthetic tests (examples/lab_tests)", t, None,
+                     f"factor {cal['modulus_factor']:.3f} (made with 1.25), ends {cal['end_compliance_mm_per_N']:.3f} "
+                     f"mm/N (0.5)"))
+    width = max(len(r[0]) for r in rows)
+    print(f"{'benchmark':<{width}}  {'seconds':>8}  {'goal':>6}  note")
+    for name, t, goal, note in rows:
+        g = f"{goal:g}" if goal else "-"
+        print(f"{name:<{width}}  {t:8.1f}  {g:>6}  {note}")
+
+
+if __name__ == "__main__":
+    main()

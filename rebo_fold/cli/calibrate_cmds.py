@@ -1,0 +1,87 @@
+"""`rebo calibrate`: fit a sheet file to a lab's own force-stroke tests, or (--plan) cut a kit for them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from . import app
+from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, echo_json, out_folder, print_files, warn, write_bundle
+
+
+@app.command()
+def calibrate(
+    data: Annotated[Optional[list[Path]], typer.Argument(
+        help="Test files: CSV of stroke mm, force N (or a testing machine's export with Extension and Load "
+             "columns), each with its spec TOML beside it (t1.csv -> t1.toml).", show_default=False,
+        dir_okay=False)] = None,
+    sheet: Annotated[Optional[str], typer.Option(
+        "--sheet", help="Base sheet the virtual tests run on: a preset or a .toml file "
+                        "[synthetic-paper-8mil].")] = None,
+    fit: Annotated[str, typer.Option("--fit", help="Constants to fit: modulus, or modulus,ends.")] = "modulus,ends",
+    path_level: Annotated[int, typer.Option("--path-level", help="Mesh level of the virtual tests' paths [1].")] = 1,
+    name: Annotated[Optional[str], typer.Option("--name", help="Name of the calibrated sheet.")] = None,
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", help="Write the calibrated sheet to FILE.toml (with --plan: the kit's output folder).")] = None,
+    plan: Annotated[bool, typer.Option("--plan", help="Write the cut files, specimen specs and test plan of a "
+                                                      "calibration kit instead.")] = False,
+    thickness: Annotated[float, typer.Option("--thickness", help="With --plan: the sheet's thickness, mm.")] = 0.2,
+    plot: Annotated[Optional[Path], typer.Option("--plot", help="Write 1/K against layers, measured and "
+                                                                "calibrated, to FILE.png.", dir_okay=False)] = None,
+    force: ForceOpt = False, as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
+) -> None:
+    """Fit the physics model's sheet to your own compression tests (modulus, and the ends' compliance when
+    specimens of several layer counts identify it) and write the sheet file --sheet takes; --plan cuts a kit."""
+    from .. import jobs
+    from ..errors import SpecError
+    from ..outputs import check_file, write_file
+    from .spec_options import say
+
+    if plan:
+        if data:
+            raise SpecError("data", "is not read with --plan, which writes a kit to test", "--plan --out kit")
+        folder = out if out is not None else Path("out/calibration-kit")
+        out_folder(folder)
+        result = jobs.calibration_plan(thickness, allow_large=allow_large)
+        print_files(result, folder, write_bundle(result, folder, force), "format")
+        typer.echo(f"next: {result.report['next']}")
+        return
+    if out is not None:
+        check_file(out, force, (".toml",), "--out")
+    if plot is not None:
+        check_file(plot, force, (".png",), "--plot")
+    result = jobs.calibrate(data or [], sheet=sheet, fit=fit, level=path_level, name=name, plot=plot is not None,
+                            progress=say)
+    warn(result)
+    report = dict(result.report)
+    if out is not None:
+        write_file(out, result.file("sheet").data, force, (".toml",), "--out")
+        report["sheet_file"] = str(out)
+        typer.echo(f"{out}  (calibrated sheet: --sheet {out})", err=True)
+    if plot is not None:
+        write_file(plot, result.file("plot").data, force, (".png",), "--plot")
+        report["plot"] = str(plot)
+        typer.echo(f"{plot}  (1/K against layers)", err=True)
+    if as_json:
+        echo_json(report)
+        return
+    cal = report["calibration"]
+    se = cal["modulus_factor_se"]
+    typer.echo(f"read        {', '.join(report['formats'])}")
+    typer.echo(f"fitted      {', '.join(cal['fitted'])} (virtual tests at path level {cal['path_level']} on "
+               f"'{cal['base_sheet']}')")
+    typer.echo(f"modulus     E = {cal['E_MPa']:.0f} MPa" + (f" +- {cal['E_MPa_se']:.0f} (1 s.e.)" if se else "")
+               + f", factor {cal['modulus_factor']:.4g}")
+    if "ends" in cal["fitted"]:
+        se_c = cal["end_compliance_se_mm_per_N"]
+        typer.echo(f"ends        {cal['end_compliance_mm_per_N']:.4g} mm/N in series with each spring"
+                   + (f" +- {se_c:.2g}" if se_c else ""))
+    typer.echo(f"residuals   rms {cal['rms_relative_residual']:.1%}")
+    for r in cal["tests"]:
+        typer.echo(f"  {Path(r['file']).name}: {r['cone_angle_deg']:g} deg, {r['n_layers']} layers: measured "
+                   f"{r['measured_N_per_m']:.1f} N/m over {r['hookean_fraction']:.0%} of travel, calibrated "
+                   f"{r['calibrated_N_per_m']:.1f} N/m ({r['residual']:+.1%})")
+    if out is None:
+        typer.echo("(pass --out FILE.toml to write the calibrated sheet)")

@@ -1,0 +1,134 @@
+"""Calibration from a lab's own tests: the readers, the round trip (curves synthesised by the model with known
+constants plus noise come back out of `rebo calibrate`), the refusals, and the kit of `--plan`."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from rebo_fold.cli import app
+from rebo_fold.errors import SpecError
+from rebo_fold.pattern.spec import ReboSpec
+from rebo_fold.stiffness.physics.lab import fit_constants, identifiable, read_curve, synthetic_record
+from rebo_fold.stiffness.physics.model import PhysicsModel
+from rebo_fold.stiffness.physics.sheet import load_sheet
+
+runner = CliRunner()
+BASE = dict(cone_angle=45.0, tuck=6.0)
+TRUE_FACTOR = 1.3            # the "lab's" sheet is 30 % stiffer than the base sheet ...
+TRUE_ENDS = 0.4              # ... and its ends add 0.4 mm/N (a 2500 N/m spring in series)
+
+
+def spec_toml(spec: ReboSpec) -> str:
+    return "[spring]\n" + "\n".join(f"{k} = {spec.to_dict()[k]!r}" for k in ("cone_angle", "tuck", "n_layers")) + "\n"
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """Three specimens (1, 2 and 4 layers at 45 deg) with the true constants, 0.3 mm slack and 0.3 % noise: two
+    plain CSVs and one testing-machine export."""
+    folder = tmp_path_factory.mktemp("lab")
+    for n in (1, 2, 4):
+        spec = ReboSpec(n_layers=n, **BASE)
+        s, f = synthetic_record(spec, TRUE_FACTOR, TRUE_ENDS, seed=n)
+        (folder / f"n{n}.toml").write_text(spec_toml(spec))
+        if n == 2:             # Bluehill-style: quoted names, a units row, kN, compression negative
+            rows = "\n".join(f'"{i * 0.1:.2f}","{-x:.5f}","{-y / 1000:.7f}"' for i, (x, y) in enumerate(zip(s, f)))
+            (folder / f"n{n}.csv").write_text('"Time","Extension","Load"\n"(s)","(mm)","(kN)"\n' + rows + "\n")
+        else:
+            rows = "\n".join(f"{x:.5f},{y:.5f}" for x, y in zip(s, f))
+            (folder / f"n{n}.csv").write_text("# a lab's test\nstroke_mm,force_N\n" + rows + "\n")
+    return folder
+
+
+def test_both_formats_read_to_the_same_units(lab):
+    plain, machine = read_curve(lab / "n1.csv"), read_curve(lab / "n2.csv")
+    assert plain.format.startswith("plain CSV") and machine.format.startswith("testing-machine CSV")
+    for c in (plain, machine):
+        assert c.strokes[0] == 0.0 and c.forces[0] == 0.0 and np.all(np.diff(c.strokes) > 0)
+        assert 1.0 < c.forces.max() < 41.0              # N, compression positive, kN converted
+    # the slack before contact is gone: the record starts where the force does
+    assert plain.strokes[1] < 0.3
+
+
+def test_calibrate_recovers_the_constants_it_was_given(lab, tmp_path):
+    out = tmp_path / "lab-sheet.toml"
+    res = runner.invoke(app, ["calibrate", str(lab / "n1.csv"), str(lab / "n2.csv"), str(lab / "n4.csv"),
+                              "--out", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    cal = json.loads(res.stdout)["calibration"]
+    assert cal["modulus_factor"] == pytest.approx(TRUE_FACTOR, rel=0.04)
+    assert cal["end_compliance_mm_per_N"] == pytest.approx(TRUE_ENDS, rel=0.15)
+    assert cal["rms_relative_residual"] < 0.02 and cal["modulus_factor_se"] > 0
+    sheet = load_sheet(out)                            # the file --sheet takes
+    assert sheet.E_MPa == pytest.approx(cal["E_MPa"]) and sheet.end_compliance == pytest.approx(
+        cal["end_compliance_mm_per_N"])
+    # with the calibrated sheet the model's K of a specimen is its body in series with the ends
+    spec = ReboSpec(n_layers=2, **BASE)
+    r = PhysicsModel(sheet=sheet).solve(spec)
+    assert 1 / r.stiffness == pytest.approx(1 / r.body_stiffness + sheet.end_compliance / 1000, rel=1e-12)
+    assert "ends:" in " ".join(r.flags)
+    assert runner.invoke(app, ["calibrate", str(lab / "n1.csv"), "--out", str(out)]).exit_code == 2   # no --force
+
+
+def test_one_geometry_cannot_identify_the_ends(lab, tmp_path):
+    for i in range(3):
+        (tmp_path / f"r{i}.csv").write_text((lab / "n1.csv").read_text())
+        (tmp_path / f"r{i}.toml").write_text((lab / "n1.toml").read_text())
+    res = runner.invoke(app, ["calibrate", *(str(tmp_path / f"r{i}.csv") for i in range(3))])
+    assert res.exit_code == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "cannot tell the sheet's modulus from the ends" in lines[0] and "layers" in lines[0]
+
+
+def test_the_fit_and_its_refusals_on_their_own():
+    kb = np.array([1000.0, 500.0, 250.0])
+    km = 1 / (1 / (1.2 * kb) + 0.5e-3)
+    s, _, c, _, k = fit_constants(km, kb, ("modulus", "ends"))
+    assert s == pytest.approx(1.2, rel=1e-10) and c == pytest.approx(0.5, rel=1e-9)
+    np.testing.assert_allclose(k, km, rtol=1e-10)
+    with pytest.raises(SpecError, match="cannot tell"):
+        identifiable(np.array([500.0, 510.0, 490.0]), ("modulus", "ends"))
+    with pytest.raises(SpecError, match="at least 3"):
+        identifiable(np.array([500.0, 250.0]), ("modulus", "ends"))
+
+
+@pytest.mark.parametrize("content, words", [
+    ("a,b,c\nx,y,z\n", "rows of numbers"),
+    ('"Time","Strain","Stress"\n' + "".join(f"{i},{i},{i}\n" for i in range(20)), "no stroke and force"),
+    ('"Time","Extension","Load"\n"(s)","(furlong)","(N)"\n' + "".join(f"{i},{i},{i}\n" for i in range(20)),
+     "unit"),
+])
+def test_unreadable_data_is_one_line_and_exit_2(tmp_path, content, words):
+    (tmp_path / "t.csv").write_text(content)
+    (tmp_path / "t.toml").write_text("[spring]\ncone_angle = 45\n")
+    res = runner.invoke(app, ["calibrate", str(tmp_path / "t.csv"), "--fit", "modulus"])
+    assert res.exit_code == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], res.stderr
+
+
+def test_a_test_without_its_spec_is_refused(tmp_path):
+    (tmp_path / "t.csv").write_text("".join(f"{i},{i}\n" for i in range(20)))
+    res = runner.invoke(app, ["calibrate", str(tmp_path / "t.csv")])
+    assert res.exit_code == 2 and "t.toml" in res.stderr
+
+
+def test_plan_writes_a_kit_that_identifies_both_constants(tmp_path):
+    out = tmp_path / "kit"
+    res = runner.invoke(app, ["calibrate", "--plan", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    manifest = json.loads((out / "manifest.json").read_text())
+    paths = {f["path"] for f in manifest["files"]}
+    assert "calibration-plan.md" in paths and any(p.endswith(".svg") for p in paths)
+    specs = sorted((out / "specimens").glob("*.toml"))
+    assert len(specs) == 6
+    from rebo_fold.jobs.inputs import load_spec_file
+
+    loaded = [load_spec_file(p) for p in specs]
+    assert {s.n_layers for s in loaded} == {2, 4, 8} and {s.cone_angle for s in loaded} == {25.0, 45.0}
+    plan = (out / "calibration-plan.md").read_text()
+    assert "40 N" in plan and "rebo calibrate specimens/*.csv" in plan
