@@ -262,6 +262,36 @@ class PathSolver:
                               limit_point=limit, target=float(stroke), stopped=stopped, mesh=mesh,
                               seconds=time.perf_counter() - t0, xyz=x)
 
+    def solve_arc(self, stroke: float, steps: int = 40, max_steps: int = MAX_STEPS) -> NonlinearCurve:
+        """Follow the path to ``stroke`` mm by arc-length continuation (``continuation.arc_length``): through
+        limit points and through snap-backs, where the stroke itself turns back.  Arc steps of about
+        ``stroke / steps``; the free DOFs are scaled by their rate at rest, so one arc step is about as long
+        in them as in the stroke."""
+        from .continuation import arc_length
+
+        if isinstance(stroke, bool) or not isinstance(stroke, (int, float)) or not stroke > 0:
+            raise SpecError("stroke", f"= {stroke!r} must be a positive number of mm", "stroke = 5")
+        t0 = time.perf_counter()
+        m = self.system.mesh
+        x0 = m.xyz.copy()
+        R0 = np.repeat(np.eye(3)[None], self.n, axis=0)
+        f, K = self.internal(x0, R0)
+        _, lu, _ = self._factor(K)
+        k0 = self._reaction_tangent(K, lu)
+        rate = lu.solve((K @ self.stroke_dir)[self.free])        # |dq/ds| at rest
+        problem = _ShellPath(self, x0, R0)
+        points, why = arc_length(problem, dl=stroke / steps, q_scale=float(np.linalg.norm(rate)), s_max=stroke,
+                                 max_steps=max_steps, rtol=RTOL, force_scale=abs(k0) * stroke)
+        out = [StrokePoint(stroke=p.s, force=p.out[0], tangent=p.out[1], negative_pivots=p.out[2],
+                           iterations=p.iterations, contacts=p.out[3]) for p in points]
+        bif = next((p.stroke for p in out if p.negative_pivots > 0), None)
+        limit = next((_limit_between(a, b) for a, b in zip(out, out[1:]) if b.tangent <= 0 < a.tangent), None)
+        mesh = {"level": m.level, "nodes": m.n_nodes, "elements": m.n_elements, "dofs": len(self.free),
+                "method": "arc-length"}
+        return NonlinearCurve(points=tuple(out), initial_stiffness=k0 * 1000.0, first_bifurcation=bif,
+                              limit_point=limit, target=float(stroke), stopped=why, mesh=mesh,
+                              seconds=time.perf_counter() - t0, xyz=problem.last_x)
+
     def _newton(self, x, R, K, lu, step: float, scale: float):
         """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state)."""
         t = self.stroke_dir * step
@@ -291,6 +321,44 @@ class PathSolver:
         return False, None
 
 
+class _ShellPath:
+    """The corotational shell as an arc-length problem: state (x, R, s), residual the free DOFs' forces."""
+
+    def __init__(self, solver: PathSolver, x: np.ndarray, R: np.ndarray):
+        self.solver, self.x0, self.R0 = solver, x, R
+        self.last_x = x
+        self._K: sp.csr_matrix | None = None
+
+    def start(self):
+        return (self.x0, self.R0, 0.0)
+
+    def evaluate(self, state):
+        x, R, _s = state
+        ps = self.solver
+        f, K = ps.internal(x, R)
+        self._f, self._K = f, K
+        return f[ps.free], K[ps.free][:, ps.free].tocsc(), (K @ ps.stroke_dir)[ps.free]
+
+    def update(self, state, dq, ds):
+        x, R, s = state
+        du = self.solver.stroke_dir * ds
+        du[self.solver.free] += dq
+        x1, R1 = self.solver._update(x, R, du)
+        return (x1, R1, s + ds)
+
+    def factor(self, Kff):
+        return spla.splu(Kff, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+
+    def record(self, state, lu):
+        """(force N, tangent dF/ds N/m, negative pivots, active contacts) at a converged point."""
+        ps = self.solver
+        self.last_x = state[0]
+        assert self._K is not None
+        negative = int(np.sum(lu.U.diagonal() < 0))
+        contacts = ps.contact.active if ps.contact is not None else 0
+        return (float(ps.stroke_dir @ self._f), ps._reaction_tangent(self._K, lu) * 1000.0, negative, contacts)
+
+
 def _limit_between(a: StrokePoint, b: StrokePoint) -> tuple[float, float]:
     """Where dF/ds crosses zero between two points (the tangent taken linear in between): stroke, force."""
     if a.tangent <= 0:
@@ -301,8 +369,9 @@ def _limit_between(a: StrokePoint, b: StrokePoint) -> tuple[float, float]:
 
 def path_solve(spec, level: int, sheet, stroke: float, *, steps: int = 20, contact: bool = False,
                progress=None, max_seconds: float | None = None, strict: bool = True,
-               first_step: float | None = None) -> NonlinearCurve:
-    """The nonlinear force-stroke path of one layer spec (see module doc)."""
+               first_step: float | None = None, arc: bool = False) -> NonlinearCurve:
+    """The nonlinear force-stroke path of one layer spec (see module doc); ``arc`` follows it by arc-length
+    continuation instead (``PathSolver.solve_arc``: past snap-backs; ``steps`` sets the arc step)."""
     from .mesh import build_mesh
 
     system = System(build_mesh(spec, level), sheet)
@@ -311,8 +380,11 @@ def path_solve(spec, level: int, sheet, stroke: float, *, steps: int = 20, conta
         from .contact import PlyContact
 
         plies = PlyContact(system.mesh, sheet.thickness)
-    return PathSolver(system, plies).solve(stroke, steps=steps, progress=progress, max_seconds=max_seconds,
-                                           strict=strict, first_step=first_step)
+    solver = PathSolver(system, plies)
+    if arc:
+        return solver.solve_arc(stroke, steps=steps)
+    return solver.solve(stroke, steps=steps, progress=progress, max_seconds=max_seconds, strict=strict,
+                        first_step=first_step)
 
 
 __all__ = ["NonlinearCurve", "PathSolver", "StrokePoint", "path_solve"]
