@@ -51,7 +51,7 @@ def arc_length(problem: Any, dl: float, *, q_scale: float = 1.0, s_max: float = 
     """Follow the path from rest in steps of arc length ``dl`` until s reaches ``s_max``, ``stop(point)`` says
     so, ``max_steps`` are taken or a step fails ``MAX_CUTS`` times; returns the points and why it ended."""
     state = problem.start()
-    r, K, g = problem.evaluate(state)
+    _, K, g = problem.evaluate(state)
     lu = problem.factor(K)
     direction = None
     points: list[ArcPoint] = []
@@ -71,7 +71,7 @@ def arc_length(problem: Any, dl: float, *, q_scale: float = 1.0, s_max: float = 
                 return points, f"no equilibrium within an arc of {step:.3g} after {MAX_CUTS} cuts (s = {s:.6g})"
             step /= 2.0
             continue
-        state, ds_total, dq_total, (r, K, g), iters = new
+        state, ds_total, dq_total, (_, K, g), iters = new
         lu = problem.factor(K)
         s += ds_total
         direction = np.concatenate([dq_total / q_scale, [ds_total]])

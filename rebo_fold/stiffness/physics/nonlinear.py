@@ -275,7 +275,7 @@ class PathSolver:
         m = self.system.mesh
         x0 = m.xyz.copy()
         R0 = np.repeat(np.eye(3)[None], self.n, axis=0)
-        f, K = self.internal(x0, R0)
+        _, K = self.internal(x0, R0)
         _, lu, _ = self._factor(K)
         k0 = self._reaction_tangent(K, lu)
         rate = lu.solve((K @ self.stroke_dir)[self.free])        # |dq/ds| at rest
