@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 
-from timing import timed
+from timing import print_goal_table, timed
 
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness.physics import calibration
@@ -131,11 +131,7 @@ def main() -> None:
         t, _ = timed(lambda sp_=sp_: condensed_stiffness(sp_, 3, sheet), repeat=1)
         rows.append((f"growth: {n_sides:2d} sides, level 3 ({s['nodes']} nodes): direct / condensed", total, None,
                      f"{1e6 * total / s['nodes']:.0f} / {1e6 * t / s['nodes']:.0f} us/node (condensed {t:.2f} s)"))
-    width = max(len(r[0]) for r in rows)
-    print(f"{'benchmark':<{width}}  {'seconds':>8}  {'goal':>6}  note")
-    for name, t, goal, note in rows:
-        g = f"{goal:g}" if goal else "-"
-        print(f"{name:<{width}}  {t:8.3f}  {g:>6}  {note}")
+    print_goal_table(rows)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from timing import timed
+from timing import print_goal_table, timed
 
 from rebo_fold.stiffness.physics import calibration
 from rebo_fold.stiffness.physics.model import PhysicsModel
@@ -60,11 +60,7 @@ def main() -> None:
         rows.append(("rebo calibrate, 3 synthetic tests (examples/lab_tests)", t, None,
                      f"factor {cal['modulus_factor']:.3f} (made with 1.25), ends {cal['end_compliance_mm_per_N']:.3f} "
                      f"mm/N (0.5)"))
-    width = max(len(r[0]) for r in rows)
-    print(f"{'benchmark':<{width}}  {'seconds':>8}  {'goal':>6}  note")
-    for name, t, goal, note in rows:
-        g = f"{goal:g}" if goal else "-"
-        print(f"{name:<{width}}  {t:8.1f}  {g:>6}  {note}")
+    print_goal_table(rows, digits=1)
 
 
 if __name__ == "__main__":

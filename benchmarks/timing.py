@@ -20,3 +20,12 @@ def timed(fn: Callable[[], Any], repeat: int = 3) -> tuple[float, Any]:
 def best_of(fn: Callable[[], Any], repeat: int = 3) -> float:
     """Best wall time (s) over ``repeat`` runs."""
     return timed(fn, repeat)[0]
+
+
+def print_goal_table(rows: list[tuple[str, float, float | None, str]], digits: int = 3) -> None:
+    """Rows of (benchmark, seconds, goal seconds or None, note) as an aligned table."""
+    width = max(len(r[0]) for r in rows)
+    print(f"{'benchmark':<{width}}  {'seconds':>8}  {'goal':>6}  note")
+    for name, t, goal, note in rows:
+        g = f"{goal:g}" if goal else "-"
+        print(f"{name:<{width}}  {t:8.{digits}f}  {g:>6}  {note}")

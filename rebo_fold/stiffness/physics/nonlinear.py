@@ -197,21 +197,26 @@ class PathSolver:
         return float(t @ (K @ du))
 
     # -- the path ----------------------------------------------------------------------
+    def _at_rest(self, stroke: Any):
+        """The stroke checked, and the state at rest: positions, rotations, forces, tangent, its factor and
+        the plate's tangent dF/ds (N/mm)."""
+        if isinstance(stroke, bool) or not isinstance(stroke, (int, float)) or not stroke > 0:
+            raise SpecError("stroke", f"= {stroke!r} must be a positive number of mm", "stroke = 5")
+        x = self.system.mesh.xyz.copy()
+        R = np.repeat(np.eye(3)[None], self.n, axis=0)
+        f, K = self.internal(x, R)
+        _, lu, _ = self._factor(K)
+        return x, R, f, K, lu, self._reaction_tangent(K, lu)
+
     def solve(self, stroke: float, steps: int = 20, progress=None, max_seconds: float | None = None,
               strict: bool = True, first_step: float | None = None) -> NonlinearCurve:
         """Follow the path to ``stroke`` mm in about ``steps`` steps (grown and cut as needed).  A stroke that
         cannot be reached (past a snap-back the path turns back in the stroke itself, which displacement
         control cannot follow) raises ``SolveError`` (``strict``) or ends the path there, saying why.
         ``first_step`` (mm) starts with a smaller step, so the record's first secant is the tangent at rest."""
-        if isinstance(stroke, bool) or not isinstance(stroke, (int, float)) or not stroke > 0:
-            raise SpecError("stroke", f"= {stroke!r} must be a positive number of mm", "stroke = 5")
         t0 = time.perf_counter()
         m = self.system.mesh
-        x = m.xyz.copy()
-        R = np.repeat(np.eye(3)[None], self.n, axis=0)
-        f, K = self.internal(x, R)
-        _, lu, neg = self._factor(K)
-        k0 = self._reaction_tangent(K, lu)
+        x, R, f, K, lu, k0 = self._at_rest(stroke)
         scale = abs(k0) * stroke
         ds_max = stroke / steps
         ds = ds_max if first_step is None else min(first_step, ds_max)
@@ -269,15 +274,9 @@ class PathSolver:
         in them as in the stroke."""
         from .continuation import arc_length
 
-        if isinstance(stroke, bool) or not isinstance(stroke, (int, float)) or not stroke > 0:
-            raise SpecError("stroke", f"= {stroke!r} must be a positive number of mm", "stroke = 5")
         t0 = time.perf_counter()
         m = self.system.mesh
-        x0 = m.xyz.copy()
-        R0 = np.repeat(np.eye(3)[None], self.n, axis=0)
-        _, K = self.internal(x0, R0)
-        _, lu, _ = self._factor(K)
-        k0 = self._reaction_tangent(K, lu)
+        x0, R0, _, K, lu, k0 = self._at_rest(stroke)
         rate = lu.solve((K @ self.stroke_dir)[self.free])        # |dq/ds| at rest
         problem = _ShellPath(self, x0, R0)
         points, why = arc_length(problem, dl=stroke / steps, q_scale=float(np.linalg.norm(rate)), s_max=stroke,
