@@ -195,7 +195,7 @@ def test_the_server_lists_the_physics_model_and_answers_with_the_jobs_facts():
 
     from rebo_fold.server import create_app
 
-    with TestClient(create_app()) as client:
+    with TestClient(create_app(), base_url="http://127.0.0.1") as client:
         models = client.get("/api/models").json()
         row = next(m for m in models["models"] if m["key"] == "physics")
         assert row["kind"] == "physics" and row["calibration"]["version"] == 1 and models["default"] == "paper"

@@ -182,7 +182,7 @@ def test_the_api_reports_the_same_virtual_test(paper_test):
     from rebo_fold.server import create_app
 
     report, _ = paper_test
-    with TestClient(create_app()) as client:
+    with TestClient(create_app(), base_url="http://127.0.0.1") as client:
         reply = client.post("/api/stiffness", json={"n_layers": 2, "cone_angle_deg": 45, "model": "physics",
                                                     "protocol": "paper"})
         assert reply.status_code == 200, reply.text

@@ -26,7 +26,7 @@ runner = CliRunner()
 
 @pytest.fixture(scope="module")
 def client():
-    with TestClient(create_app()) as c:
+    with TestClient(create_app(), base_url="http://127.0.0.1") as c:
         yield c
 
 
@@ -442,5 +442,36 @@ def test_concurrent_requests_get_the_bytes_a_lone_request_gets():
 
         with ThreadPoolExecutor(6) as pool:
             together = list(pool.map(fetch, bodies))
-    with TestClient(create_app()) as alone:
+    with TestClient(create_app(), base_url="http://127.0.0.1") as alone:
         assert together == [alone.post("/api/pattern/files/rebo-single.png", json=b).content for b in bodies]
+
+
+# --------------------------------------------------------------------------- Host and Origin
+
+@pytest.mark.parametrize("headers, status, parameter", [
+    ({"Host": "evil.example.com"}, 421, "host"),                 # DNS rebinding: a foreign name for 127.0.0.1
+    ({"Host": "evil.example.com:8000"}, 421, "host"),
+    ({"Host": "bad host"}, 400, "host"),
+    ({"Host": "127.0.0.1", "Origin": "http://evil.example.com"}, 400, "origin"),   # another site's page
+    ({"Host": "127.0.0.1", "Origin": "null"}, 400, "origin"),
+])
+def test_foreign_hosts_and_origins_are_refused_before_any_work(client, headers, status, parameter):
+    reply = client.post("/api/info", json={"preset": "juggler"}, headers=headers)
+    assert reply.status_code == status and reply.json()["parameter"] == parameter, reply.text
+    assert client.get("/", headers=headers).status_code == status
+
+
+@pytest.mark.parametrize("headers", [{"Host": "localhost:8000"}, {"Host": "[::1]:8000"},
+                                     {"Host": "127.0.0.1:8000", "Origin": "http://127.0.0.1:8000"},
+                                     {"Host": "localhost", "Origin": "http://localhost:8000"}])
+def test_loopback_names_and_their_own_pages_are_served(client, headers):
+    assert client.post("/api/info", json={"preset": "juggler"}, headers=headers).status_code == 200
+
+
+def test_an_allowed_name_is_served(monkeypatch):
+    from rebo_fold.server.hosts import ENV
+
+    monkeypatch.setenv(ENV, "0.0.0.0,lab-pc.local")
+    with TestClient(create_app(), base_url="http://lab-pc.local:8000") as c:
+        assert c.post("/api/info", json={"preset": "juggler"}).status_code == 200
+        assert c.post("/api/info", json={"preset": "juggler"}, headers={"Host": "0.0.0.0"}).status_code == 421

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Optional
 
 import typer
 
@@ -21,15 +21,27 @@ def serve(
     port: Annotated[int, typer.Option("--port", help="TCP port (0: any free port).")] = 8000,
     open_page: Annotated[bool, typer.Option("--open", help="Open the page in the default web browser.")] = False,
     workers: Annotated[int, typer.Option("--workers", help="Server processes (each with its own cache).")] = 1,
+    allow_host: Annotated[Optional[list[str]], typer.Option(
+        "--allow-host", help="Another name this server answers to (repeatable); loopback names and --host "
+                             "always.")] = None,
 ) -> None:
     """Serve the web designer and the HTTP API (JSON; docs at /docs, schema at /openapi.json) until Ctrl-C."""
     if not 0 <= port <= 65535:
         raise UserError(f"--port: = {port} must be in [0, 65535]; try --port 8000")
     if not 1 <= workers <= 32:
         raise UserError(f"--workers: = {workers} must be in [1, 32]; try --workers 2")
+    import os
     import socket
 
     import uvicorn
+
+    from ..server.hosts import ENV, host_name
+
+    names = [host, *(allow_host or [])]
+    bad = next((n for n in allow_host or [] if host_name(n) is None), None)
+    if bad is not None:
+        raise UserError(f"--allow-host: = {bad!r} is not a host name; try --allow-host my-laptop.local")
+    os.environ[ENV] = ",".join(names)        # the worker processes build their app from it
 
     if workers > 1 and port == 0:
         raise UserError("--port: = 0 (any free port) needs --workers 1; try --port 8000")

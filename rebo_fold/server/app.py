@@ -71,9 +71,14 @@ async def _on_missing_file(request: Any, exc: Exception) -> JSONResponse:
     return JSONResponse(spec_error_body(exc), status_code=404)
 
 
-def create_app(cache_bytes: int = 256 * 2**20, job_slots: int = JOB_SLOTS) -> FastAPI:
+def create_app(cache_bytes: int = 256 * 2**20, job_slots: int = JOB_SLOTS,
+               allowed_hosts: tuple[str, ...] = ()) -> FastAPI:
     """The rebo_fold web app: the designer page at ``/``, the API under ``/api``, its schema at
-    ``/openapi.json`` and an offline Swagger UI at ``/docs``."""
+    ``/openapi.json`` and an offline Swagger UI at ``/docs``.  It answers requests addressed to the loopback
+    names, ``allowed_hosts`` and ``REBO_ALLOWED_HOSTS`` only (``hosts.HostCheck``)."""
+    from .hosts import HostCheck
+    from .hosts import allowed_hosts as served
+
     app = FastAPI(title="rebo_fold", version=__version__, docs_url=None, redoc_url=None,
                   description="REBO origami springs over HTTP: the toolkit's jobs with the CLI's validation, "
                               "words and bytes. Units: mm, N, s, degrees (in every field name).")
@@ -88,4 +93,5 @@ def create_app(cache_bytes: int = 256 * 2**20, job_slots: int = JOB_SLOTS) -> Fa
     app.include_router(api.router)
     page.mount(app)
     app.add_middleware(BodyLimit)
+    app.add_middleware(HostCheck, allowed=served(allowed_hosts))      # outermost: refused before anything
     return app
