@@ -121,3 +121,17 @@ def test_rebo_help_does_not_load_the_server():
             "print(sorted(m for m in ('fastapi', 'uvicorn', 'pydantic', 'plotly') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_a_real_server_refuses_a_foreign_host_and_serves_an_allowed_one(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    env.pop("REBO_ALLOWED_HOSTS", None)
+    proc, url = start(["--port", "0", "--allow-host", "lab-pc.local"], tmp_path, env)
+    try:
+        with httpx.Client(base_url=url, timeout=60) as http:
+            body = {"preset": "juggler"}
+            assert http.post("/api/info", json=body, headers={"Host": "evil.example.com"}).status_code == 421
+            assert http.post("/api/info", json=body, headers={"Host": "lab-pc.local:1"}).status_code == 200
+            assert http.post("/api/info", json=body, headers={"Origin": "http://evil.example.com"}).status_code == 400
+    finally:
+        stop(proc)
