@@ -2,6 +2,7 @@
 
     python examples/fit_physics_calibration.py            # writes rebo_fold/stiffness/physics/calibration_v1.json
     python examples/fit_physics_calibration.py --start 0.6 0.04 --evals 30     # refine from a point
+    python examples/fit_physics_calibration.py --uncertainty   # the packaged fit's covariance (a minute or two)
 
 Takes a few minutes on two cores (each evaluation solves the six specimens).
 """
@@ -22,7 +23,17 @@ def main() -> None:
     ap.add_argument("--start", nargs=2, type=float, metavar=("CREASE_WIDTH", "CREASE_FACTOR"),
                     help="skip the grid and refine from this point")
     ap.add_argument("--evals", type=int, default=24, help="Nelder-Mead evaluations after the grid")
+    ap.add_argument("--uncertainty", action="store_true",
+                    help="only write the packaged fit's uncertainty (calibration_v1_uncertainty.json)")
     args = ap.parse_args()
+    if args.uncertainty:
+        import json
+
+        u = calibration.uncertainty(calibration.load_fit(), log=lambda s: print(s, file=sys.stderr, flush=True))
+        path = Path(calibration.__file__).with_name(calibration.UNCERTAINTY_FILE)
+        path.write_text(json.dumps(u, indent=2) + "\n")
+        print(f"wrote {path}: relative 1-sigma of K {u['relative_sigma']:.1%} at worst")
+        return
     t0 = time.perf_counter()
     kwargs = {"refine": args.evals}
     if args.start:

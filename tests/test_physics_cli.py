@@ -185,9 +185,16 @@ def test_cli_design_physics_reaches_a_target_the_law_refuses():
         assert abs(d["error"]) <= 0.02 and 4 <= d["spec"]["n_sides"] <= 12
         assert d["flags"][0] == "sheet card-300gsm (0.4 mm)" and "confirmed by the shell model" in d["origin"]
         assert d["spec"]["thickness"] == 0.4
+        iv = d["interval"]                     # every confirmed design carries its K's interval
+        assert iv["low_N_per_m"] < d["stiffness_N_per_m"] < iv["high_N_per_m"] and iv["relative_model"] == 0.13
+    # designs within 2 % of the target all hold it inside their intervals of at least 13 %
+    assert data["target_inside_interval_of_ranks"] == list(range(1, len(data["designs"]) + 1))
     table = run(*args)                                                          # the same search, cached
     assert table.exit_code == 0, table.output
     assert "sides  a mm dz mm sheet" in table.stdout and "card-300gsm" in table.stdout
+    assert "  interval: " in table.stdout
+    if len(data["designs"]) > 1:
+        assert "is also inside the interval of rank" in table.stdout
 
 
 def test_the_server_lists_the_physics_model_and_answers_with_the_jobs_facts():

@@ -121,7 +121,13 @@ def _protocol_rows(t: dict) -> list[tuple[str, str]]:
 def _physics_rows(report: dict) -> list[tuple[str, str]]:
     """Discretisation, convergence, energy split, rig and sheet of each layer (the physics model's facts)."""
     facts = report["physics"]
-    rows = [("calibration", facts["calibration"]["applies"])]
+    iv = facts["interval"]
+    terms = ", ".join(f"{name} " + ("not estimated" if iv[f"relative_{name}"] is None else
+                                    f"{iv[f'relative_{name}']:.1%}") for name in ("discretisation", "calibration",
+                                                                               "model"))
+    rows = [("interval", f"{iv['low_N_per_m']:.0f}-{iv['high_N_per_m']:.0f} N/m (+-{iv['relative_total']:.0%}, "
+                         f"1 sigma: {terms})"),
+            ("calibration", facts["calibration"]["applies"])]
     for part, d in facts["layers"].items():
         pre = "" if part == "single" else f"{part} "
         disc, conv, split = d["discretisation"], d["convergence"], d["energy_split"]
@@ -323,6 +329,14 @@ def _table(result, pick: int) -> str:
         lines.append(f"  outer: base_side {o.base_side:g} mm, tuck {o.tuck:g} mm; "
                      f"inner: base_side {n.base_side:g} mm, tuck {n.tuck:g} mm")
     lines.extend(f"  flag: {f}" for f in chosen.flags)
+    if chosen.interval is not None:
+        lines.append(f"  interval: {chosen.interval.describe()}")
+        inside = [i for i in result.inside() if i != pick]
+        if inside:
+            ranks = ", ".join(map(str, inside))
+            many = len(inside) > 1
+            lines.append(f"  the target {result.target:g} N/m is also inside the interval of rank{'s' * many} "
+                         f"{ranks}: the model cannot tell {'them' if many else 'it'} from the chosen one")
     lines.append("")
     if any(d.kind == "double" for d in result.designs):
         lines.append(f"clear mm: nesting clearance (required {chosen_required(result):.3f} mm "

@@ -88,6 +88,7 @@ class Design:
     required_clearance: float | None = None
     flags: tuple[str, ...] = ()
     origin: str = "grid"            # which angles came from the grid and which were solved
+    interval: Any = None            # physics designs: the K's interval (stiffness.physics.uncertainty.KInterval)
 
     @property
     def error(self) -> float:
@@ -103,6 +104,8 @@ class Design:
         if self.clearance is not None:
             d["clearance_mm"] = self.clearance
             d["required_clearance_mm"] = self.required_clearance
+        if self.interval is not None:
+            d["interval"] = self.interval.to_dict()
         return d
 
 
@@ -118,11 +121,18 @@ class DesignResult:
     def best(self) -> Design:
         return self.designs[0]
 
+    def inside(self) -> list[int]:
+        """Ranks (1-based) of the designs whose K interval holds the target: the model cannot tell them apart."""
+        return [i for i, d in enumerate(self.designs, 1) if d.interval is not None and d.interval.contains(self.target)]
+
     def to_dict(self) -> dict[str, Any]:
-        return {"units": {"stiffness": "N/m", "length": "mm", "angle": "deg", "energy": "J"},
-                "target_N_per_m": self.target, "tolerance": self.tolerance, "model": self.model,
-                "reachable_N_per_m": {k: list(v) if v else None for k, v in self.reachable.items()},
-                "designs": [d.to_dict() for d in self.designs]}
+        d = {"units": {"stiffness": "N/m", "length": "mm", "angle": "deg", "energy": "J"},
+             "target_N_per_m": self.target, "tolerance": self.tolerance, "model": self.model,
+             "reachable_N_per_m": {k: list(v) if v else None for k, v in self.reachable.items()},
+             "designs": [d.to_dict() for d in self.designs]}
+        if any(x.interval is not None for x in self.designs):
+            d["target_inside_interval_of_ranks"] = self.inside()
+        return d
 
 
 # -- vectorised helpers ------------------------------------------------------

@@ -155,6 +155,46 @@ def fit(level: str = "fast", grid_w=(0.5, 1.0, 2.0), grid_f=(0.03, 0.1, 0.3),
                       evaluations=count[0])
 
 
+UNCERTAINTY_FILE = f"calibration_v{VERSION}_uncertainty.json"
+LOG_STEP = 0.05                  # central differences in log(constant): +-5 %
+
+
+def uncertainty(fit_: PhysicsFit, log: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """The covariance of the fitted constants (log crease width, log crease factor) from the fit's residuals
+    and a central-difference Jacobian of the six law points, and the relative 1-sigma of K it gives at each
+    law point (``uncertainty.calibration_share`` takes their largest)."""
+    base = np.log([fit_.sheet.crease_width, fit_.sheet.crease_factor])
+    k_model = np.array([m for _, _, m in fit_.points])
+    k_law = np.array([t for _, t, _ in fit_.points])
+    jac = np.empty((len(k_model), 2))
+    for j in range(2):
+        ks = []
+        for sign in (1.0, -1.0):
+            x = base.copy()
+            x[j] += sign * LOG_STEP
+            ks.append(model_curve(sheet_with(float(np.exp(x[0])), float(np.exp(x[1]))), fit_.level))
+            if log:
+                log(f"constant {j}, step {sign:+g}: K = {np.round(ks[-1], 1).tolist()}")
+        jac[:, j] = (ks[0] - ks[1]) / (2 * LOG_STEP)
+    residual = k_model - k_law
+    sigma2 = float(residual @ residual) / (len(residual) - 2)
+    cov = sigma2 * np.linalg.inv(jac.T @ jac)
+    rel = np.sqrt(np.einsum("ij,jk,ik->i", jac, cov, jac)) / k_model
+    return {"version": fit_.version, "constants": ["log crease_width", "log crease_factor"],
+            "covariance": cov.tolist(), "jacobian_N_per_m": jac.tolist(), "residual_sigma_N_per_m": sigma2 ** 0.5,
+            "relative_sigma_at_law_points": {f"{b:g}": float(r) for (b, _, _), r in zip(fit_.points, rel)},
+            "relative_sigma": float(rel.max()),
+            "method": "least-squares covariance sigma^2 (J^T J)^-1 from the fit's residuals (n - 2 degrees of "
+                      f"freedom), J by central differences of +-{LOG_STEP:g} in log(constant) at the fit's level"}
+
+
+@lru_cache(maxsize=1)
+def load_uncertainty() -> dict[str, Any] | None:
+    """The packaged calibration's uncertainty (``calibration_v1_uncertainty.json``), None if not packaged."""
+    path = resources.files(__package__).joinpath(UNCERTAINTY_FILE)
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
 def save_fit(fit_: PhysicsFit, path: str | Path) -> None:
     Path(path).write_text(json.dumps(fit_.to_dict(), indent=2) + "\n")
 

@@ -116,7 +116,10 @@ def confirm(job: Confirmation):
     if space.min_stroke is not None and curve.usable_stroke < space.min_stroke:
         return None
     flags = (f"sheet {sheet.name} ({sheet.thickness:g} mm)",) + r.flags
+    from .uncertainty import interval
+
     return Design(spec=spec, kind="single", cone_angles=(spec.cone_angle,), stiffness=r.stiffness,
+                  interval=interval(r),
                   target=float(target), usable_stroke=curve.usable_stroke,
                   stored_energy=curve.stored_energy, buckling_margin=BUCKLING_WARN_DEG - spec.cone_angle,
                   outer_diameter=2.0 * spec.geometry.outer_radius, flags=flags,

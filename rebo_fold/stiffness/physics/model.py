@@ -305,15 +305,25 @@ class PhysicsModel:
         """The physics of each layer of ``design`` (solved, cached): K, discretisation, convergence,
         energy split, rig, sheet, flags; and the model's calibration.  What ``jobs.stiffness`` reports."""
         from ...pattern.double import DoubleSpec
+        from .uncertainty import combined
 
         parts = design.parts() if isinstance(design, DoubleSpec) else {"single": design}
-        layers = {}
+        layers, intervals = {}, []
         for part, spec in parts.items():
             d = self.solve(spec).to_dict()
             d.pop("spec")
+            intervals.append(self.interval(spec))
+            d["interval"] = intervals[-1].to_dict()
             layers[part] = d
         return {"model": self.name, "calibration": self.describe()["calibration"],
-                "discretisation": self.level_text(), "layers": layers}
+                "discretisation": self.level_text(), "layers": layers,
+                "interval": combined(intervals).to_dict()}
+
+    def interval(self, spec: ReboSpec):
+        """The interval of one layer's K (``uncertainty.interval``: discretisation, calibration, model)."""
+        from .uncertainty import interval
+
+        return interval(self.solve(spec))
 
     def force_stroke(self, design: Any, **options: Any) -> Any:
         """The force-stroke curve of this model (``stroke.physics_force_stroke``)."""

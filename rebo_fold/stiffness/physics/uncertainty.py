@@ -1,0 +1,124 @@
+"""The interval every physics K carries: discretisation, calibration and model error, each a relative 1 sigma.
+
+* **discretisation**: the size of the Richardson correction between the two
+  levels a K is made from (the default ``fast`` solves levels 2 and 3); a K of
+  one level L >= 2 also solves level L - 1 for it (cached).  Conservative: the
+  correction is larger than the distance to the limit it corrects (8 % at 45
+  deg for the 14 % correction there, docs/physics.md).
+* **calibration**: the spread of K that the fitted crease constants' covariance
+  gives at the law points (``calibration.uncertainty``, packaged with the fit:
+  11 % at 45 deg to 37 % at 20 deg, since the model misses the law by that
+  much), interpolated in the cone angle, for the packaged sheet and sheets
+  that carry its crease constants; a lab's own sheet (``rebo calibrate``) has
+  its own standard errors and none is assumed here.
+* **model**: what a fit's covariance cannot see, sized from the measured
+  specimen scatter: the paper's two 35 deg single springs, 540 and 700 N/m,
+  are 13 % either side of their mean (``MODEL_SCATTER``).
+
+The terms add in quadrature; ``low`` and ``high`` are K (1 -+ total).  Units:
+N/m and shares of K.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+MODEL_SCATTER = 0.13
+SCATTER_SOURCE = "the paper's two 35 deg single springs (540 and 700 N/m): 13 % either side of their mean"
+
+
+@dataclass(frozen=True)
+class KInterval:
+    stiffness: float                   # N/m
+    discretisation: float | None       # relative 1 sigma, None where it could not be estimated
+    calibration: float | None
+    model: float
+
+    @property
+    def total(self) -> float:
+        return math.sqrt(sum(t ** 2 for t in (self.discretisation, self.calibration, self.model) if t))
+
+    @property
+    def low(self) -> float:
+        return self.stiffness * (1.0 - self.total)
+
+    @property
+    def high(self) -> float:
+        return self.stiffness * (1.0 + self.total)
+
+    def contains(self, k: float) -> bool:
+        return self.low <= k <= self.high
+
+    def describe(self) -> str:
+        parts = [f"discretisation {_pct(self.discretisation)}", f"calibration {_pct(self.calibration)}",
+                 f"model {_pct(self.model)}"]
+        return (f"{self.low:.0f}-{self.high:.0f} N/m (+-{self.total:.0%}, 1 sigma: " + ", ".join(parts) + ")")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"stiffness_N_per_m": self.stiffness, "low_N_per_m": self.low, "high_N_per_m": self.high,
+                "relative_total": self.total, "relative_discretisation": self.discretisation,
+                "relative_calibration": self.calibration, "relative_model": self.model,
+                "model_error_source": SCATTER_SOURCE, "sigma": 1}
+
+
+def _pct(x: float | None) -> str:
+    return "not estimated" if x is None else f"{x:.1%}"
+
+
+def discretisation_share(result: Any) -> float | None:
+    """The Richardson correction's size relative to K, from the levels the result was made of (or one more)."""
+    from .model import _solve_level, richardson
+
+    levels = result.levels
+    if len(levels) >= 2:
+        return abs(result.body_stiffness - levels[-1].stiffness) / result.body_stiffness
+    lv = levels[0]
+    if lv.level < 2:
+        return None
+    coarse = _solve_level(result.spec, result.sheet.key(), lv.level - 1, result.rig, result.seam)
+    k = richardson(coarse.stiffness, lv.stiffness, coarse.element_size, lv.element_size)
+    return abs(k - lv.stiffness) / lv.stiffness
+
+
+def calibration_share(sheet: Any, cone_angle: float) -> float | None:
+    """The packaged calibration's relative 1 sigma at ``cone_angle`` (deg, interpolated between the law
+    points, the end values beyond them) for a sheet with its crease constants, else None."""
+    import numpy as np
+
+    from .calibration import load_fit, load_uncertainty
+
+    paper = load_fit().sheet
+    same_creases = (abs(sheet.crease_factor - paper.crease_factor) < 1e-12
+                    and abs(sheet.crease_width / sheet.thickness - paper.crease_width / paper.thickness) < 1e-9)
+    found = load_uncertainty()
+    if not (same_creases and found):
+        return None
+    at = found["relative_sigma_at_law_points"]
+    betas = sorted(at, key=float)
+    return float(np.interp(cone_angle, [float(b) for b in betas], [at[b] for b in betas]))
+
+
+def interval(result: Any) -> KInterval:
+    """The interval of one layer's K (a ``PhysicsResult``)."""
+    return KInterval(stiffness=result.stiffness, discretisation=discretisation_share(result),
+                     calibration=calibration_share(result.sheet, result.spec.cone_angle), model=MODEL_SCATTER)
+
+
+def combined(intervals: list[KInterval]) -> KInterval:
+    """Layers in parallel (a concentric pair): K adds, each term's absolute spread adds (fully correlated:
+    both layers share the sheet, the mesh rule and the calibration), then back to shares of the sum."""
+    k = sum(i.stiffness for i in intervals)
+
+    def term(name: str) -> float | None:
+        values = [getattr(i, name) for i in intervals]
+        if any(v is None for v in values):
+            return None
+        return sum(v * i.stiffness for v, i in zip(values, intervals)) / k
+
+    return KInterval(stiffness=k, discretisation=term("discretisation"), calibration=term("calibration"),
+                     model=MODEL_SCATTER)
+
+
+__all__ = ["MODEL_SCATTER", "KInterval", "calibration_share", "combined", "discretisation_share", "interval"]
