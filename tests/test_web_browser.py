@@ -206,8 +206,12 @@ def test_a_slow_model_is_solved_when_asked_for_and_not_on_every_change(watched):
     page.wait_for_timeout(50)
     designer.wait_idle(page)
     shown = float(physics.locator("[data-stiffness]").get_attribute("data-stiffness"))
-    expected = jobs.stiffness(preset("specimen-35"), model=PhysicsModel()).report["prediction"]
+    report = jobs.stiffness(preset("specimen-35"), model=PhysicsModel()).report
+    expected = report["prediction"]
     assert shown == pytest.approx(expected["stiffness_N_per_m"], rel=1e-9)
+    band = physics.locator(".interval")                     # the K's interval is shown beside it
+    assert float(band.get_attribute("data-low")) == pytest.approx(report["physics"]["interval"]["low_N_per_m"])
+    assert "1 sigma" in band.inner_text()
     assert stiffness_of(page) == pytest.approx(16.0571 * 35 - 43.7143, abs=0.05)    # the law's block stays
     asked = len(bodies)
     page.fill("#f-shared-cone_angle_deg", "33")             # a new design: the old answer is not shown for it
