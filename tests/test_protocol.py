@@ -191,3 +191,24 @@ def test_the_api_reports_the_same_virtual_test(paper_test):
         assert t["curve"] == report["protocol"]["curve"]
         bad = client.post("/api/stiffness", json={"n_layers": 2, "model": "physics", "path_level": 2})
         assert bad.status_code in (400, 422) and "path_level" in bad.text
+
+
+def test_the_chain_of_one_layer_units_against_a_full_three_layer_path():
+    """The chain's approximation, measured: three one-layer units in series against the three-layer shell
+    (45 deg, level 1).  Their fitted K relative to their own tangent at rest (what the scale keeps) agree
+    within 3 %; the chain's Hookean region ends later (about 25 % here), which the docs state."""
+    import math
+
+    from rebo_fold.stiffness.physics import calibration
+    from rebo_fold.stiffness.physics.nonlinear import path_solve
+    from rebo_fold.stiffness.physics.protocol import FIRST_STEP
+
+    sheet = calibration.load_fit().sheet
+    three = calibration.specimen(45.0).replace(n_layers=3)
+    one = path_solve(three.replace(n_layers=1), 1, sheet, 3.0, contact=True, strict=False, steps=15,
+                     first_step=8.8 * FIRST_STEP)
+    c = chain(one.strokes, one.forces, 3, spread=0.0, force_limit=math.inf)
+    full = path_solve(three, 1, sheet, 6.0, contact=True, strict=False, steps=15, first_step=26.4 * FIRST_STEP)
+    fit_c, fit_f = hookean_fit(c.strokes, c.forces, 26.4), hookean_fit(full.strokes, full.forces, 26.4)
+    assert fit_c.slope / (one.initial_stiffness / 3) == pytest.approx(fit_f.slope / full.initial_stiffness, rel=0.03)
+    assert fit_c.end_stroke == pytest.approx(fit_f.end_stroke, rel=0.35)
