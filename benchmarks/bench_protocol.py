@@ -50,6 +50,16 @@ def main() -> None:
                  f"tangent {full.initial_stiffness:.0f} N/m, Hookean K {fit_f.slope:.0f} over {fit_f.fraction:.0%}, "
                  f"first peak {peak_f:.1f} N; chain/full: tangent "
                  f"{one.initial_stiffness / 3 / full.initial_stiffness:.2f}, peak {peak_c / peak_f:.2f}"))
+    from rebo_fold.stiffness.physics.model import _solve_level, layer_stiffness
+    from rebo_fold.stiffness.physics.uncertainty import interval
+
+    spec = calibration.specimen(35.0)
+    for level in ("fast", 3):
+        _solve_level.cache_clear()
+        result = layer_stiffness(spec, sheet, level=level)
+        t, iv = timed(lambda result=result: interval(result), repeat=1)
+        rows.append((f"interval of a K, 8-layer specimen 35 deg, level {level}", t, None,
+                     f"+-{iv.total:.0%} ({'levels already solved' if level == 'fast' else 'solves level 2'})"))
     tests = [EXAMPLES / "lab_tests" / f"n{n}.csv" for n in (1, 2, 4)]
     if all(p.is_file() for p in tests):
         from rebo_fold import jobs
