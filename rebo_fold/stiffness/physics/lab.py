@@ -42,7 +42,7 @@ import csv
 import io
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -231,7 +231,6 @@ class LabCalibration:
     rms_relative: float
     notes: tuple[str, ...] = ()
     level: int = 1
-    extra: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         return {"fitted": list(self.fitted), "modulus_factor": self.modulus_factor,
