@@ -28,12 +28,15 @@ What is fitted (``calibrate``), at most two constants:
 * ``ends``: a compliance ``c`` (mm/N) in series with each spring, what the lab's
   ends and mounting add: 1/K = 1/(s K_b) + c.
 
-Both together are a linear least-squares problem in (1/s, c) on 1/K, weighted
-so that residuals are relative.  It is identifiable only when the specimens'
-K_b differ enough (``MIN_SPREAD``): springs of several layer counts (c is the
-intercept of 1/K against the number of layers).  Otherwise it is refused with
-what to add.  Intervals are the fit's standard errors (from its residuals,
-n - p degrees of freedom), so they need more tests than constants.
+Each candidate (s, c) is judged like the tests: the body's virtual-test
+record scaled by s in force, c F added to its stroke, stopped at 40 N and
+fitted by the same Hookean rule (``predicted``); least squares on the relative
+residuals of K, started from the linear answer on 1/K (``fit_constants``).
+It is identifiable only when the specimens' K_b differ enough
+(``MIN_SPREAD``): springs of several layer counts (c is the intercept of 1/K
+against the number of layers).  Otherwise it is refused with what to add.
+Intervals are the fit's standard errors (from its residuals, n - p degrees of
+freedom), so they need more tests than constants.
 """
 
 from __future__ import annotations
