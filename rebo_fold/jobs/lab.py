@@ -38,7 +38,7 @@ def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[st
         raise SpecError("data", "no test files given", "rebo calibrate t1.csv t2.csv t3.csv, or --plan for a kit")
     fits = _fit_list(fit)
     level = whole(level, "path_level", 1, 6, example=1)
-    tests = load_tests([Path(p) for p in data])
+    tests = load_tests([(Path(p), spec_beside(Path(p))) for p in data])
     cal = fit_sheet(tests, sheet, fit=fits, level=level, name=name or "lab-calibrated", progress=progress)
     report = {"units": {**STIFFNESS_UNITS, "end_compliance": "mm/N", "E": "MPa"}, "calibration": cal.to_dict(),
               "formats": sorted({t.curve.format for t in tests})}
@@ -49,6 +49,22 @@ def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[st
 
         out.add("calibration.png", calibration_png(report), role="plot", bundle=False, format="png")
     return out.result(report, cal, cal.notes)
+
+
+def spec_beside(path: Path):
+    """The specimen's spec: the TOML file of the same name beside the data file."""
+    from ..pattern.double import DoubleSpec
+    from .inputs import load_spec_file
+
+    toml = path.with_suffix(".toml")
+    if not toml.is_file():
+        raise SpecError("data", f"no spec beside {path}: write {toml.name} with the specimen's spec",
+                        "cone_angle = 45 and n_layers = 8 in a [spring] table")
+    spec = load_spec_file(toml)
+    if isinstance(spec, DoubleSpec):
+        raise SpecError("data", f"{toml} is a concentric pair: calibrate takes single springs (a pair's test "
+                        "checks additivity, not the sheet)", "a [spring] table of one layer spec")
+    return spec
 
 
 def kit_specs(thickness: float = 0.2) -> dict[str, Any]:

@@ -17,9 +17,9 @@ the largest stroke), from first contact (the force first above
 into at most ``RECORD_POINTS`` stroke bins.  Its K is ``protocol.hookean_fit``,
 the rule the virtual test uses.
 
-Each file's specimen is the spec TOML beside it (``t1.csv`` -> ``t1.toml``, the
-file ``--spec`` takes; single springs only).  The model side is the virtual
-test of that spec on the base sheet (``protocol.virtual_test``).
+Each file's specimen is a single spring (``jobs.lab`` reads it from the spec
+TOML beside the file).  The model side is the virtual test of that spec on the
+base sheet (``protocol.virtual_test``).
 
 What is fitted (``calibrate``), at most two constants:
 
@@ -188,30 +188,14 @@ class LabTest:
     hookean_fraction: float
 
 
-def spec_beside(path: Path):
-    """The specimen's spec: the TOML file of the same name beside the data file."""
-    from ...jobs.inputs import load_spec_file
-    from ...pattern.double import DoubleSpec
-
-    toml = path.with_suffix(".toml")
-    if not toml.is_file():
-        raise SpecError("data", f"no spec beside {path}: write {toml.name} with the specimen's spec",
-                        "cone_angle = 45 and n_layers = 8 in a [spring] table")
-    spec = load_spec_file(toml)
-    if isinstance(spec, DoubleSpec):
-        raise SpecError("data", f"{toml} is a concentric pair: calibrate takes single springs (a pair's test "
-                        "checks additivity, not the sheet)", "a [spring] table of one layer spec")
-    return spec
-
-
-def load_tests(paths: list[Path]) -> list[LabTest]:
+def load_tests(specimens: list[tuple[Path, Any]]) -> list[LabTest]:
+    """Each (test file, its ReboSpec) read, cleaned and fitted by the virtual test's rule."""
     from ..curve import stack_height
     from .protocol import hookean_fit
 
     tests = []
-    for path in paths:
+    for path, spec in specimens:
         path = Path(path)
-        spec = spec_beside(path)
         curve = read_curve(path)
         fit = hookean_fit(curve.strokes, curve.forces, spec.geometry.rest_length - stack_height(spec))
         tests.append(LabTest(path=path, spec=spec, curve=curve, stiffness=fit.slope,
@@ -417,5 +401,4 @@ def _q(text: str) -> str:
 
 
 __all__ = ["FITS", "Curve", "LabCalibration", "LabTest", "calibrate", "clean", "fit_constants", "identifiable",
-           "load_tests", "read_curve", "sheet_toml", "spec_beside",
-           "synthetic_record"]
+           "load_tests", "read_curve", "sheet_toml", "synthetic_record"]
