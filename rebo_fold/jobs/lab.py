@@ -17,12 +17,10 @@ KIT_SPEC: dict[str, Any] = dict(n_sides=6, layer_height=10.0, base_side=20.0, tu
 
 
 def _fit_list(text: str | Sequence[str]) -> tuple[str, ...]:
-    from ..stiffness.physics.lab import FITS
+    """``--fit``'s comma list, checked by the kernel (``lab.check_fit``)."""
+    from ..stiffness.physics.lab import check_fit
 
-    items = tuple(s.strip() for s in (text.split(",") if isinstance(text, str) else text) if s.strip())
-    if not items or any(i not in FITS for i in items) or len(set(items)) != len(items) or "modulus" not in items:
-        raise SpecError("fit", f"= {','.join(items)!r} must be modulus or modulus,ends", "fit = modulus,ends")
-    return items
+    return check_fit(tuple(s.strip() for s in (text.split(",") if isinstance(text, str) else text) if s.strip()))
 
 
 def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[str] = "modulus,ends",

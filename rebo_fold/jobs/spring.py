@@ -53,25 +53,13 @@ def _protocol(protocol: Any, path: float | None, model: Any, design: Design, uni
     if path is not None:
         raise SpecError("path", "is the plain nonlinear path; protocol runs the whole test, which follows its "
                         "own path", "leave path out with protocol")
+    from ..stiffness.physics.protocol import unit_spec
+
     whole(unit_layers, "unit_layers", 1, 40, example=1)
-    for spec in (design.parts().values() if hasattr(design, "parts") else [design]):
-        if spec.n_layers % unit_layers:
-            raise SpecError("unit_layers", f"= {unit_layers} must divide the spring's {spec.n_layers} layers",
-                            "unit_layers = 1")
-    bounds.PATH_DOFS.check(bounds.path_dofs(_units(design, unit_layers), level), allow_large)
+    parts = design.parts().values() if hasattr(design, "parts") else [design]
+    units = [unit_spec(spec, unit_layers) for spec in parts]       # refuses a unit that does not divide a layer
+    bounds.PATH_DOFS.check(sum(bounds.path_dofs(u, level) for u in units), allow_large)
     return str(protocol)
-
-
-def _units(design: Design, unit_layers: int) -> Design:
-    """The design with ``unit_layers`` layers per part: what the virtual test's paths solve."""
-    from dataclasses import replace
-
-    from ..pattern.double import DoubleSpec
-
-    if isinstance(design, DoubleSpec):
-        return replace(design, outer=replace(design.outer, n_layers=unit_layers),
-                       inner=replace(design.inner, n_layers=unit_layers))
-    return replace(design, n_layers=unit_layers)
 
 
 def _about(model: Any, pred: Any) -> dict[str, str]:

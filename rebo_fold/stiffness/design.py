@@ -126,13 +126,13 @@ class DesignResult:
         return [i for i, d in enumerate(self.designs, 1) if d.interval is not None and d.interval.contains(self.target)]
 
     def to_dict(self) -> dict[str, Any]:
-        d = {"units": {"stiffness": "N/m", "length": "mm", "angle": "deg", "energy": "J"},
-             "target_N_per_m": self.target, "tolerance": self.tolerance, "model": self.model,
-             "reachable_N_per_m": {k: list(v) if v else None for k, v in self.reachable.items()},
-             "designs": [d.to_dict() for d in self.designs]}
-        if any(x.interval is not None for x in self.designs):
-            d["target_inside_interval_of_ranks"] = self.inside()
-        return d
+        out = {"units": {"stiffness": "N/m", "length": "mm", "angle": "deg", "energy": "J"},
+               "target_N_per_m": self.target, "tolerance": self.tolerance, "model": self.model,
+               "reachable_N_per_m": {k: list(v) if v else None for k, v in self.reachable.items()},
+               "designs": [d.to_dict() for d in self.designs]}
+        if any(d.interval is not None for d in self.designs):
+            out["target_inside_interval_of_ranks"] = self.inside()
+        return out
 
 
 # -- vectorised helpers ------------------------------------------------------

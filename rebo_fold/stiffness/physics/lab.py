@@ -190,14 +190,13 @@ class LabTest:
 
 def load_tests(specimens: list[tuple[Path, Any]]) -> list[LabTest]:
     """Each (test file, its ReboSpec) read, cleaned and fitted by the virtual test's rule."""
-    from ..curve import stack_height
-    from .protocol import hookean_fit
+    from .protocol import hookean_fit, travel
 
     tests = []
     for path, spec in specimens:
         path = Path(path)
         curve = read_curve(path)
-        fit = hookean_fit(curve.strokes, curve.forces, spec.geometry.rest_length - stack_height(spec))
+        fit = hookean_fit(curve.strokes, curve.forces, travel(spec))
         tests.append(LabTest(path=path, spec=spec, curve=curve, stiffness=fit.slope,
                              hookean_fraction=fit.fraction))
     return tests
@@ -229,6 +228,17 @@ class LabCalibration:
                 "sheet": self.sheet.to_dict()}
 
 
+OTHER_LAYER_COUNTS = ("specimens of other layer counts, e.g. 2, 4 and 8 layers (the ends are the intercept of 1/K "
+                      "against the number of layers), or --fit modulus")
+
+
+def check_fit(fit: tuple[str, ...]) -> tuple[str, ...]:
+    """The constants asked for: modulus, or modulus and ends."""
+    if not fit or any(f not in FITS for f in fit) or len(set(fit)) != len(fit) or "modulus" not in fit:
+        raise SpecError("fit", f"= {','.join(fit)!r} must be modulus or modulus,ends", "fit = modulus,ends")
+    return tuple(fit)
+
+
 def identifiable(k_body: np.ndarray, fit: tuple[str, ...]) -> None:
     """Refuse data that cannot identify the constants asked for, saying what to add."""
     n, p = len(k_body), len(fit)
@@ -239,9 +249,7 @@ def identifiable(k_body: np.ndarray, fit: tuple[str, ...]) -> None:
         spread = float(k_body.max() / k_body.min())
         if spread < MIN_SPREAD:
             raise SpecError("data", f"cannot tell the sheet's modulus from the ends: the specimens' model K lie "
-                            f"within {spread:.2f}x of each other (need {MIN_SPREAD:g}x)",
-                            "specimens of other layer counts, e.g. 2, 4 and 8 layers (the ends are the intercept "
-                            "of 1/K against the number of layers), or --fit modulus")
+                            f"within {spread:.2f}x of each other (need {MIN_SPREAD:g}x)", OTHER_LAYER_COUNTS)
 
 
 def fit_constants(k_meas: np.ndarray, k_body: np.ndarray, fit: tuple[str, ...]):
@@ -268,15 +276,20 @@ def fit_constants(k_meas: np.ndarray, k_body: np.ndarray, fit: tuple[str, ...]):
     return s, se_s, c_m * 1000.0, se_c, k_pred
 
 
-def predicted(record: tuple[np.ndarray, np.ndarray], travel: float, s: float, c: float) -> float:
-    """K (N/m) the test would measure on a sheet ``s`` times as stiff with ends of ``c`` mm/N: the body's
-    record scaled in force, the ends' stroke added, stopped at 40 N and fitted by the same rule."""
-    from .protocol import hookean_fit, stop_at
+def as_tested(strokes: np.ndarray, forces: np.ndarray, s: float, c: float) -> tuple[np.ndarray, np.ndarray]:
+    """The body's record on a sheet ``s`` times as stiff with ends of ``c`` mm/N: forces scaled, the ends'
+    stroke c F added, stopped at 40 N as the test is."""
+    from .protocol import stop_at
 
-    x, f = record
-    f = s * f
-    x, f = stop_at(x + c * f, f)
-    return hookean_fit(x, f, travel).slope
+    f = s * np.asarray(forces)
+    return stop_at(np.asarray(strokes) + c * f, f)
+
+
+def predicted(record: tuple[np.ndarray, np.ndarray], travel: float, s: float, c: float) -> float:
+    """K (N/m) the test would measure of ``record`` as tested (``as_tested``), fitted by the same rule."""
+    from .protocol import hookean_fit
+
+    return hookean_fit(*as_tested(*record, s, c), travel).slope
 
 
 def synthetic_record(spec, factor: float, ends: float, *, noise: float = 0.003, slack: float = 0.3, seed: int = 0,
@@ -285,12 +298,11 @@ def synthetic_record(spec, factor: float, ends: float, *, noise: float = 0.003, 
     of ``ends`` mm/N: the virtual test's record scaled and lengthened so, ``slack`` mm of travel before
     contact and Gaussian force noise of ``noise`` of the largest force (for round-trip checks and examples)."""
     from .model import PhysicsModel
-    from .protocol import stop_at, virtual_test
+    from .protocol import virtual_test
     from .sheet import resolve_sheet
 
     vt = virtual_test(spec, PhysicsModel(sheet=resolve_sheet(base)), level=level, force_limit=math.inf)
-    f = factor * vt.forces
-    x, f = stop_at(vt.strokes + ends * f, f)
+    x, f = as_tested(vt.strokes, vt.forces, factor, ends)
     x = np.concatenate([np.linspace(0.0, slack, 10), slack + x[1:]])
     f = np.concatenate([np.zeros(10), f[1:]])
     f = f + np.random.default_rng(seed).normal(0.0, noise * f.max(), len(f)) * (f > 0)
@@ -302,19 +314,15 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
     """Fit the constants of ``fit`` to the tests (see module doc) and return the calibrated sheet."""
     from scipy.optimize import least_squares
 
-    from ..curve import stack_height
     from .model import PhysicsModel
-    from .protocol import virtual_test
+    from .protocol import travel, virtual_test
     from .sheet import resolve_sheet
 
-    bad = [f for f in fit if f not in FITS]
-    if bad or not fit or len(set(fit)) != len(fit) or "modulus" not in fit:
-        raise SpecError("fit", f"= {','.join(fit)!r} must be modulus or modulus,ends", "fit = modulus,ends")
+    fit = check_fit(fit)
     base = resolve_sheet(base).replace(end_compliance=0.0)
     if "ends" in fit and len({(t.spec.cone_angle, t.spec.n_layers, t.spec.geometry.rest_length) for t in tests}) == 1:
         raise SpecError("data", "every specimen has one cone angle and one layer count: the tests cannot tell the "
-                        "sheet's modulus from the ends", "specimens of other layer counts, e.g. 2, 4 and 8 layers "
-                        "(the ends are the intercept of 1/K against the number of layers), or --fit modulus")
+                        "sheet's modulus from the ends", OTHER_LAYER_COUNTS)
     model = PhysicsModel(sheet=base)
     records, travels = [], []
     for t in tests:
@@ -322,7 +330,7 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
             progress(f"virtual test of {t.path.name}")
         vt = virtual_test(t.spec, model, level=level, force_limit=math.inf)
         records.append((vt.strokes, vt.forces))
-        travels.append(t.spec.geometry.rest_length - stack_height(t.spec))
+        travels.append(travel(t.spec))
     km = np.array([t.stiffness for t in tests])
     kb = np.array([predicted(r, tr, 1.0, 0.0) for r, tr in zip(records, travels)])
     identifiable(kb, fit)
@@ -400,5 +408,6 @@ def _q(text: str) -> str:
     return json.dumps(text)
 
 
-__all__ = ["FITS", "Curve", "LabCalibration", "LabTest", "calibrate", "clean", "fit_constants", "identifiable",
+__all__ = ["FITS", "Curve", "LabCalibration", "LabTest", "as_tested", "calibrate", "check_fit", "clean",
+           "fit_constants", "identifiable",
            "load_tests", "read_curve", "sheet_toml", "synthetic_record"]

@@ -294,6 +294,14 @@ class VirtualTest:
                 "seconds": self.seconds}
 
 
+def travel(design) -> float:
+    """The test's travel (mm): rest length to solid (the layers stacked)."""
+    from ..curve import stack_height
+
+    first = next(iter(design.parts().values())) if hasattr(design, "parts") else design
+    return first.geometry.rest_length - stack_height(design)
+
+
 def unit_spec(spec, unit_layers: int):
     """The unit of the chain: the spec with ``unit_layers`` layers (it must divide the spring's)."""
     if isinstance(unit_layers, bool) or not isinstance(unit_layers, int) or unit_layers < 1 \
@@ -319,7 +327,6 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     (N) is where the test stops (``math.inf``: only when the record ends, for a caller that rescales it)."""
     import time
 
-    from ..curve import stack_height
     from .model import PhysicsModel, sheet_for
 
     if mount_stiffness is not None and not (isinstance(mount_stiffness, (int, float)) and mount_stiffness > 0
@@ -329,13 +336,12 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     t0 = time.perf_counter()
     model = model or PhysicsModel()
     parts = design.parts() if hasattr(design, "parts") else {"single": design}
-    first = next(iter(parts.values()))
-    travel = first.geometry.rest_length - stack_height(design)
+    total = travel(design)
     records, facts = [], {}
     raw_tangent = model_k = 0.0
     for name, spec in parts.items():
         unit = unit_spec(spec, unit_layers)
-        unit_travel = unit.geometry.rest_length - stack_height(unit)
+        unit_travel = travel(unit)
         path = unit_path(unit, level, sheet_for(spec, model.sheet).replace(end_compliance=0.0), unit_travel)
         if len(path.points) < MIN_POINTS:
             raise SpecError("protocol", f"the {name} layer's unit path stopped after {path.reached:.3g} mm: "
@@ -363,7 +369,7 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     if mount_stiffness is not None:
         strokes = with_mount(strokes, forces, mount_stiffness)
         model_k = 1.0 / (1.0 / model_k + 1.0 / mount_stiffness)
-    fit = hookean_fit(strokes, forces, travel)
+    fit = hookean_fit(strokes, forces, total)
     return VirtualTest(fit=fit, strokes=strokes, forces=forces, raw_tangent=raw_tangent,
                        model_stiffness=model_k, level=level, unit_layers=unit_layers, spread=spread,
                        stopped=stopped, mount_stiffness=mount_stiffness, parts=facts,
@@ -403,4 +409,4 @@ def stop_at(stroke: np.ndarray, force: np.ndarray, force_limit: float = FORCE_LI
 
 
 __all__ = ["FORCE_LIMIT_N", "RULE", "Chain", "HookeanFit", "UnitCurve", "VirtualTest", "chain", "hookean_fit",
-           "record", "snap_indices", "stop_at", "strengths", "virtual_test", "with_mount"]
+           "record", "snap_indices", "stop_at", "strengths", "travel", "virtual_test", "with_mount"]
