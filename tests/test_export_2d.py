@@ -316,3 +316,43 @@ def test_a_profile_draws_only_its_own_layers():
     assert all(el.tag.split("}")[1] != "g" for el in root)
     doc = ezdxf.read(io.StringIO(drawing_to_dxf(arced_drawing(), sim).decode()))
     assert {e.dxf.layer for e in doc.modelspace()} == {"CUT", "VALLEY"} and "LABEL" not in doc.layers
+
+
+def _chain_pairs(chains) -> list[tuple]:
+    return [tuple(sorted((tuple(a), tuple(b)))) for c in chains for a, b in zip(c[:-1], c[1:])]
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_chains_cover_every_edge_once_and_pass_only_through_vertices_where_two_meet(seed):
+    from rebo_fold.formats.drawing import chain_edges
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(4, 30))
+    coords = rng.uniform(0, 100, (n, 2))             # random points: no three on a line, so none is dropped
+    pairs = {tuple(sorted(rng.choice(n, 2, replace=False).tolist())) for _ in range(int(rng.integers(1, 3 * n)))}
+    edges = np.array(sorted(pairs))
+    chains = chain_edges(edges, coords)
+    expected = sorted(tuple(sorted((tuple(coords[a]), tuple(coords[b])))) for a, b in edges)
+    assert sorted(_chain_pairs(chains)) == expected
+    degree = np.bincount(edges.ravel(), minlength=n)
+    index = {tuple(p): i for i, p in enumerate(coords)}
+    for c in chains:
+        inner = [index[tuple(p)] for p in c[1:-1]]
+        assert all(degree[v] == 2 for v in inner)
+        ends = [index[tuple(c[0])], index[tuple(c[-1])]]
+        assert all(degree[v] != 2 for v in ends) or ends[0] == ends[1]      # a chain stops only where it must
+    edge_index = {tuple(sorted(e)): k for k, e in enumerate(edges.tolist())}
+    firsts = [min(edge_index[tuple(sorted((index[tuple(a)], index[tuple(b)])))] for a, b in zip(c[:-1], c[1:]))
+              for c in chains]
+    assert firsts == sorted(firsts)                                        # in the order of their first edge
+
+
+def test_a_chain_stops_at_a_vertex_of_three_edges_even_when_one_of_them_stands_alone():
+    from rebo_fold.formats.drawing import chain_edges
+
+    coords = np.array([[0, 0], [10, 1], [20, 0], [30, 2], [10, 20], [12, -30]], dtype=float)
+    # vertex 2 meets three edges: 1-2, 2-3 (each reached through a vertex of two) and 2-5 on its own
+    edges = np.array([[0, 1], [1, 2], [2, 3], [3, 4], [2, 5]])
+    chains = chain_edges(edges, coords)
+    assert [c.tolist() for c in chains] == [[[0, 0], [10, 1], [20, 0]], [[20, 0], [30, 2], [10, 20]],
+                                            [[20, 0], [12, -30]]]

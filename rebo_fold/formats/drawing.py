@@ -256,21 +256,31 @@ class Drawing:
 def chain_edges(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
     """Join edges of one operation into polylines through vertices where exactly
     two of them meet, so a cutter traces each chain in one pass; points in the
-    middle of a straight run are dropped."""
+    middle of a straight run are dropped.  Chains come in the order of their
+    first edge."""
+    if not len(edges):
+        return []
+    ends = coords[edges]                                       # (E, 2, 2)
+    degree = np.bincount(edges.ravel())
+    alone = (degree[edges] != 2).all(axis=1)
+    through = (degree == 2).tolist()                   # most creases: nothing to join
     incident: dict[int, list[int]] = {}
-    for i, (a, b) in enumerate(edges.tolist()):
-        incident.setdefault(a, []).append(i)
-        incident.setdefault(b, []).append(i)
-    seen = np.zeros(len(edges), dtype=bool)
-    out = []
+    for i in np.flatnonzero(~alone).tolist():
+        for v in edges[i].tolist():
+            incident.setdefault(v, []).append(i)
+    seen = alone.copy()
+    out: list[np.ndarray] = []
     for start in range(len(edges)):
+        if alone[start]:
+            out.append(ends[start])
+            continue
         if seen[start]:
             continue
         seen[start] = True
         halves = []
         for v in edges[start].tolist():          # walk away from the edge in both directions
             e, cur, walk = start, v, [v]
-            while len(incident[cur]) == 2:
+            while through[cur]:
                 nxt = incident[cur][0] if incident[cur][1] == e else incident[cur][1]
                 if seen[nxt]:
                     break

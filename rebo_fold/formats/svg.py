@@ -11,6 +11,7 @@ the simulator profile, whose importer wants every element at the top level.
 from __future__ import annotations
 
 from typing import Any
+from xml.etree import ElementTree
 
 import svgwrite
 
@@ -28,6 +29,9 @@ def _num(x: float) -> str:
 
 
 def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
+    """svgwrite makes the document, its layers and its text; the strokes (a pattern's hundreds of
+    lines) are added to its tree as plain ElementTree elements with the attributes svgwrite would
+    write, in its order, so the bytes are the same at a third of the cost of a svgwrite object each."""
     u = prof.user_unit
     w, h = drawing.width, drawing.height
     dwg = svgwrite.Drawing(size=(f"{_num(w)}mm", f"{_num(h)}mm"), profile="full", debug=False,
@@ -35,44 +39,59 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
     dwg.set_desc(title=drawing.title, desc=drawing.description)
     if not prof.flat:
         dwg.attribs["xmlns:inkscape"] = INKSCAPE_NS
+    root = dwg.get_xml()
+    numbers: dict[float, str] = {}             # a pattern repeats its coordinates: format each once
+
+    def num(x: float) -> str:
+        text = numbers.get(x)
+        if text is None:
+            text = numbers[x] = _num(x)
+        return text
 
     def pt(p) -> tuple[str, str]:
-        return _num(p[0] / u), _num((h - p[1]) / u)
+        return num(float(p[0]) / u), num((h - float(p[1])) / u)
 
-    groups: dict[Operation, Any] = {}
+    groups: dict[Operation, ElementTree.Element] = {}
 
-    def target(op: Operation):
+    def target(op: Operation) -> ElementTree.Element:
         if prof.flat:
-            return dwg
+            return root
         if op not in groups:
             g = dwg.g(id=op.value)
             g.attribs["inkscape:groupmode"] = "layer"
             g.attribs["inkscape:label"] = op.value
-            groups[op] = g
+            groups[op] = g.get_xml()
         return groups[op]
 
-    def add(item: Item, element, named: bool = True) -> None:
+    def add(item: Item, tag: str, attrs: dict[str, str], named: bool = True) -> None:
         if item.name and named:
-            element.attribs["id"] = item.name
-        target(item.op).add(element)
+            attrs["id"] = item.name
+        ElementTree.SubElement(target(item.op), tag, dict(sorted(attrs.items())))    # svgwrite's order
 
     for op in CUT_ORDER:                       # create the layers in cut order
         if prof.has(op) and not prof.flat:
             target(op)
+    styles: dict[tuple, dict[str, str]] = {}
     for item in drawing.ordered():
         if not prof.has(item.op):              # the profile has no such layer (simulator: no labels)
             continue
-        attrs = _stroke(item, prof)
+        look = (item.op, item.role, isinstance(item, Path2D), item.fold_angle if isinstance(item, Path2D) else 0.0)
+        if look not in styles:
+            styles[look] = _stroke(item, prof)
+        attrs = styles[look]
         if isinstance(item, Circle):
-            add(item, dwg.circle(center=pt(item.centre), r=_num(item.radius / u), **attrs))
+            cx, cy = pt(item.centre)
+            add(item, "circle", {"cx": cx, "cy": cy, "r": _num(item.radius / u), **attrs})
         elif prof.flat or (len(item.points) == 2 and not item.closed and not item.is_arced):
             for i, (p, q, b) in enumerate(item.segments()):    # flat files: one element per segment
                 if arcs.is_straight(b):
-                    add(item, dwg.line(start=pt(p), end=pt(q), **attrs), named=i == 0)   # ids stay unique
-                else:
-                    add(item, dwg.path(d=f"M {' '.join(pt(p))} {_arc_to(p, q, b, pt, u)}", **attrs), named=i == 0)
+                    (x1, y1), (x2, y2) = pt(p), pt(q)
+                    add(item, "line", {"x1": x1, "y1": y1, "x2": x2, "y2": y2, **attrs}, named=i == 0)
+                else:                                        # ids stay unique
+                    add(item, "path", {"d": f"M {' '.join(pt(p))} {_arc_to(p, q, b, pt, u)}", **attrs},
+                        named=i == 0)
         else:
-            add(item, dwg.path(d=_path_data(item, pt, u), **attrs))
+            add(item, "path", {"d": _path_data(item, pt, u), **attrs})
     for text in (t for t in drawing.texts if prof.has(t.op)):
         style = prof.styles[text.op]
         el = dwg.text(text.text, insert=pt((text.x, text.y)), fill=style.colour, stroke="none",
@@ -80,10 +99,9 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
         if text.width is not None:             # squeeze or stretch to the room it was given
             el.attribs["textLength"] = _num(text.width / u)
             el.attribs["lengthAdjust"] = "spacingAndGlyphs"
-        target(text.op).add(el)
-    for g in groups.values():
-        dwg.add(g)
-    return dwg.tostring().encode() + b"\n"
+        target(text.op).append(el.get_xml())
+    root.extend(groups.values())
+    return ElementTree.tostring(root, encoding="unicode").encode() + b"\n"
 
 
 def _stroke(item: Item, prof: Profile) -> dict[str, str]:
@@ -94,10 +112,10 @@ def _stroke(item: Item, prof: Profile) -> dict[str, str]:
     crease = isinstance(item, Path2D) and item.role == "crease"
     angle = item.fold_angle if isinstance(item, Path2D) else 0.0
     opacity = min(abs(angle) / 180.0, 1.0) if (prof.opacity_from_angle and crease) else 1.0
-    attrs = {"stroke": colour, "stroke_opacity": _num(opacity), "stroke_width": _num(style.width / u),
+    attrs = {"stroke": colour, "stroke-opacity": _num(opacity), "stroke-width": _num(style.width / u),
              "fill": "none"}
     if style.dasharray:
-        attrs["stroke_dasharray"] = " ".join(_num(float(v) / u) for v in style.dasharray.split())
+        attrs["stroke-dasharray"] = " ".join(_num(float(v) / u) for v in style.dasharray.split())
     return attrs
 
 

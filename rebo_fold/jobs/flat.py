@@ -50,10 +50,8 @@ def pattern(design: Design, *, part: Part = Part.BOTH, formats: Sequence[Pattern
     unless ``allow_large``.
     """
     from ..formats.drawing import build_drawing
-    from ..formats.dxf import drawing_to_dxf
     from ..formats.fold import render_fold
     from ..formats.layers import profile as get_profile
-    from ..formats.png import render_png
     from ..formats.svg import drawing_to_svg
     from ..pattern.double import DoubleSpec, design_parts
     from ..pattern.layout import PRINTED_SIDE_NOTE, build_pattern
@@ -81,9 +79,13 @@ def pattern(design: Design, *, part: Part = Part.BOTH, formats: Sequence[Pattern
                 drawing = drawings[name]
                 if fmt is PatternFormat.SVG:
                     data, shown = drawing_to_svg(drawing, prof), prof.name
-                elif fmt is PatternFormat.DXF:
+                elif fmt is PatternFormat.DXF:      # ezdxf takes 0.4 s to import: only for a DXF
+                    from ..formats.dxf import drawing_to_dxf
+
                     data, shown = drawing_to_dxf(drawing, prof), prof.name
                 else:
+                    from ..formats.png import render_png
+
                     data, shown = render_png(drawing), "preview"
             out.add(f"{stem}-{name}.{fmt}", data, format=fmt.value, part=name, profile=shown,
                     spec=spec.to_dict(), units="mm")
