@@ -505,10 +505,9 @@ function showDerived(report) {
   $("#derived").innerHTML = head + body.join("");
 }
 
-function showLegend(svgText) {
-  const doc = new DOMParser().parseFromString(svgText, "image/svg+xml");
+function showLegend(svg) {
   const items = [];
-  for (const group of doc.querySelectorAll("g[id]")) {
+  for (const group of svg.querySelectorAll("g[id]")) {
     const drawn = group.querySelector("[stroke]");
     if (drawn) items.push(`<span data-operation="${group.id}"><span class="swatch" style="border-color:${drawn.getAttribute("stroke")}"></span>${group.id}</span>`);
   }
@@ -547,7 +546,7 @@ function showPatterns(files) {
     figure.append(caption);
     box.append(figure);
   }
-  if (files.length) showLegend(files[0].text);
+  if (files.length) showLegend(box.querySelector("svg"));
   layoutPatterns();
 }
 
@@ -985,18 +984,27 @@ async function update() {
   writeUrl(replace);
   if (state.strokeInUse) loadMotion(generation, design, strokeModel());    // a control in use: its motion too
   else renderStroke();
+  // The pattern is asked for first and the 3D mesh and the stiffness once it has answered: the server's
+  // jobs share one interpreter, and their plots would hold up the pattern's drawing in this one.
+  let patternAnswered;
+  const afterPattern = new Promise((done) => { patternAnswered = done; });
+  const thenAsk = (ask) => () => afterPattern.then(() => {
+    if (generation !== state.generation) throw new Error("a newer design is on show");  // never sent
+    return ask();
+  });
   // a refusal reaches the status line (the first by STATUS_ORDER); its panel keeps its last picture, greyed
   await Promise.all([
     panel("derived-panel", generation, "info", design, () => apiJson("/api/info", design, designSignal()),
           (reply) => showDerived(reply.report)),
     panel("pattern-panel", generation, "pattern", design,
           () => apiJson("/api/pattern", { ...design, formats: ["svg"], profile: "laser", inline: true },
-                        designSignal()),
+                        designSignal()).finally(patternAnswered),
           (reply) => showPatterns(reply.files)),
-    panel("fold-panel", generation, "mesh", design, () => apiJson("/api/fold/mesh", design, designSignal()),
-          showMesh),
+    panel("fold-panel", generation, "mesh", design,
+          thenAsk(() => apiJson("/api/fold/mesh", design, designSignal())), showMesh),
     panel("stiffness-panel", generation, null, design,
-          () => Promise.all(state.models.map((model) => (model.live ? stiffnessOf(design, model) : { model }))),
+          thenAsk(() => Promise.all(state.models.map((model) => (model.live ? stiffnessOf(design, model)
+                                                                              : { model })))),
           (answers) => { state.stiffness = { generation, design, answers }; return showStiffness(answers); }),
   ]);
 }
