@@ -52,8 +52,7 @@ def scenarios() -> list[tuple[str, str, object, object]]:
 
 def start_server(workers: int) -> tuple[subprocess.Popen, str]:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    port = "0" if workers == 1 else "8931"
-    proc = subprocess.Popen([sys.executable, "-m", "rebo_fold", "serve", "--port", port, "--workers", str(workers)],
+    proc = subprocess.Popen([sys.executable, "-m", "rebo_fold", "serve", "--port", "0", "--workers", str(workers)],
                             env=env, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
     assert proc.stderr is not None
     url = re.search(r"at (http://\S+/) ", proc.stderr.readline()).group(1)  # type: ignore[union-attr]

@@ -109,7 +109,7 @@ def test_a_port_in_use_is_one_line_and_exit_2():
 
 @pytest.mark.parametrize("args,words", [(["--port", "70000"], "--port: = 70000"),
                                         (["--workers", "0"], "--workers: = 0"),
-                                        (["--workers", "2", "--port", "0"], "needs --workers 1")])
+                                        (["--workers", "33"], "--workers: = 33")])
 def test_bad_serve_flags_are_refused(args, words):
     res = CliRunner().invoke(cli_app, ["serve", *args])
     assert res.exit_code == 2 and words in res.output
@@ -172,6 +172,100 @@ def test_sigterm_refuses_the_queue_abandons_running_jobs_after_the_grace_and_exi
     assert len(refused) == 2 and all("stopping" in r.json()["text"] for r in refused)     # the two queued
     assert all(r.status_code == 200 for r in replies if r not in refused)   # a job done within the grace
     assert all(isinstance(a, httpx.TransportError) for a in answers.values() if a not in replies)
+
+
+def children(pid: int) -> set[int]:
+    found = set()
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid and fields[0] != "Z":
+            found.add(int(stat.parent.name))
+    return found
+
+
+def alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def test_workers_share_one_port_and_a_sigterm_stops_every_one_within_the_grace(tmp_path):
+    """Two workers on --port 0; four physics solves (seconds each) land where the kernel puts them; SIGTERM
+    to the parent: each is refused at once (queued), or abandoned after the grace by the worker running it,
+    and no worker outlives the parent."""
+    import threading
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    proc, url = start(["--port", "0", "--workers", "2", "--grace", "1"], tmp_path, env)
+    workers = children(proc.pid)
+    assert len(workers) == 2
+    answers: dict[int, object] = {}
+
+    def physics(i: int) -> None:
+        try:
+            answers[i] = httpx.post(url + "api/stiffness", json={"model": "physics", "cone_angle_deg": 30 + i},
+                                    timeout=120)
+        except httpx.TransportError as exc:
+            answers[i] = exc
+
+    clients = [threading.Thread(target=physics, args=(i,)) for i in range(4)]
+    for client in clients:
+        client.start()
+    time.sleep(2.0)                          # every request admitted: running or queued in its worker
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    _, rest = proc.communicate(timeout=60)
+    took = time.monotonic() - sent
+    for client in clients:
+        client.join()
+    assert proc.returncode == 0, rest
+    assert took < 1 + 8, f"exited {took:.1f} s after SIGTERM with --grace 1"
+    assert not any(alive(pid) for pid in workers)
+    abandoned = sum(int(n) for n in re.findall(r"abandoning (\d+) running job\(s\) after 1 s", rest))
+    lost = [a for a in answers.values() if isinstance(a, httpx.TransportError)]
+    replies = [a for a in answers.values() if isinstance(a, httpx.Response)]
+    assert abandoned == len(lost) and abandoned >= 1, rest
+    assert all(r.status_code == 200 or (r.status_code == 503 and "stopping" in r.json()["text"]) for r in replies)
+    assert rest.strip().endswith("rebo: server stopped")
+
+
+def test_a_worker_that_dies_is_replaced_and_ctrl_c_still_stops_them_all(tmp_path):
+    from rebo_fold.server.workers import QUICK_DEATH_S
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    proc, url = start(["--port", "0", "--workers", "2"], tmp_path, env)
+    try:
+        first = children(proc.pid)
+        time.sleep(QUICK_DEATH_S + 0.5)      # the workers were forked before the server answered: past the window
+        killed = min(first)
+        os.kill(killed, signal.SIGKILL)
+        deadline = time.monotonic() + 30
+        while len(children(proc.pid) - {killed}) < 2:
+            assert time.monotonic() < deadline, "no worker replaced the one that died"
+            time.sleep(0.2)
+        now = children(proc.pid)
+        for _ in range(10):                  # whichever worker takes them, the server answers
+            httpx.post(url + "api/info", json={"preset": "juggler"}, timeout=30).raise_for_status()
+    finally:
+        rest = stop(proc)
+    assert "a server worker ended (signal 9); starting another" in rest
+    assert not any(alive(pid) for pid in now)
+
+
+def test_a_worker_that_cannot_start_stops_the_server_with_exit_1(capfd):
+    from rebo_fold.server.workers import serve_workers
+
+    def broken(sock) -> None:
+        raise RuntimeError("no app")
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        assert serve_workers(sock, 2, broken) == 1
+    assert "a server worker ended exit 1 as it started; stopping the server" in capfd.readouterr().err
 
 
 def rss_mb(pid: int) -> float:

@@ -58,7 +58,8 @@ def serve(
         = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="TCP port (0: any free port).")] = 8000,
     open_page: Annotated[bool, typer.Option("--open", help="Open the page in the default web browser.")] = False,
-    workers: Annotated[int, typer.Option("--workers", help="Server processes (each with its own cache).")] = 1,
+    workers: Annotated[int, typer.Option("--workers", help="Server processes on one port (each with its own "
+                                         "cache; a stop waits for them all).")] = 1,
     allow_host: Annotated[Optional[list[str]], typer.Option(
         "--allow-host", help="Another name this server answers to (repeatable); loopback names and --host "
                              "always.")] = None,
@@ -78,12 +79,8 @@ def serve(
         raise UserError(f"--grace: = {grace:g} s must be in [0, 3600]; try --grace {GRACE_S:g}")
     if not 0 <= cache_mb <= 65536:
         raise UserError(f"--cache-mb: = {cache_mb:g} must be in [0, 65536]; try --cache-mb 256")
-    import math
     import os
-    import signal
     import socket
-
-    import uvicorn
 
     from ..server.app import CACHE_ENV
     from ..server.hosts import ENV, host_name
@@ -95,8 +92,11 @@ def serve(
     os.environ[ENV] = ",".join(names)        # the worker processes build their app from these
     os.environ[CACHE_ENV] = repr(cache_mb)
 
-    if workers > 1 and port == 0:
-        raise UserError("--port: = 0 (any free port) needs --workers 1; try --port 8000")
+    if workers > 1:
+        from ..server.workers import can_fork
+
+        if not can_fork():
+            raise UserError(f"--workers: = {workers} needs a system that can fork (Linux, macOS); try --workers 1")
     # bind here, so a port in use is one clear line and --port 0 can print the port it got
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
     # IPPROTO_TCP spelled out: asyncio sets TCP_NODELAY only on sockets that say so, and without it every
@@ -114,20 +114,34 @@ def serve(
         import webbrowser
 
         webbrowser.open(url)
-    # uvicorn shuts down on Ctrl-C or SIGTERM, then raises the signal again for the caller: both end here, exit 0
+    code = 0
+    if workers > 1:
+        from ..server.workers import serve_workers
+
+        sock.listen(2048)
+        code = serve_workers(sock, workers, lambda bound: _serve_one(bound, grace))
+    else:
+        _serve_one(sock, grace)
+    typer.echo("rebo: server stopped", err=True)
+    if code:
+        raise typer.Exit(code)
+
+
+def _serve_one(sock: Any, grace: float) -> None:
+    """One server process on ``sock`` until a stop: Ctrl-C or SIGTERM (uvicorn shuts down, then raises the
+    signal again for its caller: both end here)."""
+    import math
+    import signal
+
+    import uvicorn
+
+    from ..server.app import create_app
+
     signal.signal(signal.SIGTERM, _stopped)
     try:
-        if workers > 1:
-            sock.close()            # uvicorn's own supervisor binds the port for its worker processes
-            uvicorn.run("rebo_fold.server.app:create_app", factory=True, host=host, port=port, workers=workers,
-                        log_level="warning", timeout_graceful_shutdown=math.ceil(grace))
-        else:
-            from ..server.app import create_app
-
-            served = create_app()
-            # uvicorn's own timeout only backs up the grace timer (a job's thread cannot be cancelled anyway)
-            config = uvicorn.Config(served, log_level="warning", timeout_graceful_shutdown=math.ceil(grace) + 5)
-            stopping_server(config, list(served.state.lanes.values()), grace).run(sockets=[sock])
+        served = create_app()
+        # uvicorn's own timeout only backs up the grace timer (a job's thread cannot be cancelled anyway)
+        config = uvicorn.Config(served, log_level="warning", timeout_graceful_shutdown=math.ceil(grace) + 5)
+        stopping_server(config, list(served.state.lanes.values()), grace).run(sockets=[sock])
     except (KeyboardInterrupt, _Stopped):
         pass
-    typer.echo("rebo: server stopped", err=True)
