@@ -132,11 +132,20 @@ async def fire(url: str, path: str, body, requests: int, clients: int, offset: i
     return latencies, errors, wall
 
 
+def server_pids(pid: int) -> list[int]:
+    """The server and its worker processes."""
+    return [pid] + [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+
+
 def rss_mb(pid: int) -> float:
     """Resident memory of the server and its worker processes."""
-    pids = [pid] + [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
     return sum(int(re.search(r"VmRSS:\s+(\d+)", Path(f"/proc/{p}/status").read_text()).group(1))  # type: ignore[union-attr]
-               for p in pids) / 1024
+               for p in server_pids(pid)) / 1024
+
+
+def cpu_s(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def percentile(values: list[float], q: float) -> float:
@@ -154,16 +163,20 @@ def main() -> None:
           f"{os.cpu_count()} CPU cores, load average before the run {load} (other work on the machine "
           "shows in the tail)")
     print(f"{'workers':>7}  {'scenario':<32} {'req/s':>7} {'p50 ms':>7} {'p99 ms':>7} {'max ms':>7} {'errors':>6} "
-          f"{'RSS MB':>7}")
+          f"{'RSS MB':>7} {'CPU s/worker':>13}")
     for workers in (int(w) for w in args.workers.split(",")):
         proc, url = start_server(workers)
         try:
             for n, (name, path, body, background) in enumerate(scenarios()):
+                pids = server_pids(proc.pid)
+                before = [cpu_s(p) for p in pids]
                 lat, errors, wall = asyncio.run(fire(url, path, body, args.requests, args.clients,
                                                      offset=(workers * 10 + n) * args.requests, background=background))
                 ms = [1000 * x for x in lat]
+                used = "/".join(f"{cpu_s(p) - b:.1f}" for p, b in zip(pids, before) if p != proc.pid or workers == 1)
                 print(f"{workers:>7}  {name:<32} {len(lat) / wall:7.0f} {percentile(ms, 50):7.1f} "
-                      f"{percentile(ms, 99):7.1f} {max(ms):7.1f} {errors:>6} {rss_mb(proc.pid):7.0f}", flush=True)
+                      f"{percentile(ms, 99):7.1f} {max(ms):7.1f} {errors:>6} {rss_mb(proc.pid):7.0f} {used:>13}",
+                      flush=True)
         finally:
             proc.send_signal(signal.SIGINT)
             proc.wait(timeout=60)

@@ -233,6 +233,36 @@ def test_workers_share_one_port_and_a_sigterm_stops_every_one_within_the_grace(t
     assert rest.strip().endswith("rebo: server stopped")
 
 
+def cpu_s(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def test_the_workers_share_the_connections(tmp_path):
+    """Sixteen clients at once, each on its own connection: both workers compute (on one shared socket the
+    first worker to wake took every connection)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    proc, url = start(["--port", "0", "--workers", "2"], tmp_path, env)
+    try:
+        workers = sorted(children(proc.pid))
+        before = [cpu_s(pid) for pid in workers]
+
+        def client(k: int) -> None:
+            with httpx.Client(base_url=url, timeout=60) as http:
+                for i in range(3):
+                    http.post("/api/pattern", json={"cone_angle_deg": 30 + 0.01 * k + 1e-4 * i,
+                                                    "formats": ["svg"]}).raise_for_status()
+
+        with ThreadPoolExecutor(16) as pool:
+            list(pool.map(client, range(16)))
+        used = [cpu_s(pid) - b for pid, b in zip(workers, before)]
+    finally:
+        stop(proc)
+    assert min(used) >= 0.05, f"CPU seconds per worker: {used}"
+
+
 def test_a_worker_that_dies_is_replaced_and_ctrl_c_still_stops_them_all(tmp_path):
     from rebo_fold.server.workers import QUICK_DEATH_S
 

@@ -118,8 +118,7 @@ def serve(
     if workers > 1:
         from ..server.workers import serve_workers
 
-        sock.listen(2048)
-        code = serve_workers(sock, workers, lambda bound: _serve_one(bound, grace))
+        code = serve_workers(sock, workers, lambda own: _serve_one(own, grace))
     else:
         _serve_one(sock, grace)
     typer.echo("rebo: server stopped", err=True)

@@ -2,8 +2,11 @@
 
 uvicorn's own supervisor builds plain uvicorn servers in its workers, so a
 stop there would neither refuse the queue nor keep to ``--grace``.  Here the
-parent binds the socket once and forks the workers, each the same server as
-``--workers 1`` (``stopping_server``).  A stop (Ctrl-C or SIGTERM to the
+parent holds the port and forks the workers, each the same server as
+``--workers 1`` (``stopping_server``).  On Linux each worker listens on a
+socket of its own on that port (SO_REUSEPORT), so the kernel spreads the
+connections over them; on one shared socket the worker that wakes first
+took them all (measured: 6.4 s of CPU against 0.0 over 300 new designs).  A stop (Ctrl-C or SIGTERM to the
 parent) is passed on as one SIGTERM to each worker, and the parent returns
 once every worker has exited, so nothing outlives it.  A worker that dies
 while the server runs is replaced; one that dies within ``QUICK_DEATH_S``
@@ -16,10 +19,10 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 import sys
 import time
 from collections.abc import Callable
-from socket import socket
 
 QUICK_DEATH_S = 3.0     # s: a worker that cannot start (an import, its app) fails well within this
 
@@ -28,11 +31,36 @@ def can_fork() -> bool:
     return hasattr(os, "fork")
 
 
-def serve_workers(sock: socket, workers: int, run_worker: Callable[[socket], None]) -> int:
-    """Run ``workers`` forked processes, each calling ``run_worker(sock)``; the exit code for the command
-    (0 after a stop, 1 when a worker could not start)."""
+SPREAD = sys.platform.startswith("linux") and hasattr(socket, "SO_REUSEPORT")
+
+
+def _port_socket(family: int, address: tuple) -> socket.socket:
+    sock = socket.socket(family, socket.SOCK_STREAM, socket.IPPROTO_TCP)   # IPPROTO_TCP: see serve_cmds
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEPORT, 1)
+    sock.bind(address)
+    return sock
+
+
+def serve_workers(sock: socket.socket, workers: int, run_worker: Callable[[socket.socket], None]) -> int:
+    """Run ``workers`` forked processes, each calling ``run_worker`` with a socket on ``sock``'s port (bound
+    by the caller, so a port in use was refused there); the exit code for the command (0 after a stop, 1
+    when a worker could not start)."""
     started: dict[int, float] = {}          # pid -> when it was forked
     stopping = False
+    family, address = sock.family, sock.getsockname()
+    if SPREAD:                              # hold the port with a socket that lets the workers' join it
+        sock.close()
+        sock = _port_socket(family, address)
+    else:
+        sock.listen(2048)
+
+    def listening() -> socket.socket:
+        if not SPREAD:
+            return sock
+        own = _port_socket(family, address)
+        own.listen(2048)
+        return own
 
     def spawn() -> None:
         pid = os.fork()
@@ -42,7 +70,7 @@ def serve_workers(sock: socket, workers: int, run_worker: Callable[[socket], Non
                 os.setpgid(0, 0)
                 for sig in (signal.SIGINT, signal.SIGTERM):   # not the parent's handler below
                     signal.signal(sig, signal.SIG_DFL)
-                run_worker(sock)
+                run_worker(listening())
                 code = 0
             finally:
                 sys.stdout.flush()
