@@ -168,12 +168,32 @@ def test_the_cli_runs_the_test_and_reports_its_fit(paper_test):
     (["--model", "physics", "--protocol", "paper", "--unit-layers", "3"], "unit_layers"),
     (["--model", "physics", "--unit-layers", "2"], "unit_layers"),
     (["--model", "physics", "--protocol", "tensile"], "protocol"),
+    (["--model", "physics", "--mount", "2000"], "mount"),                         # a mount is of the virtual test
+    (["--model", "physics", "--protocol", "paper", "--mount", "-5"], "mount"),
 ])
 def test_bad_protocol_input_is_one_line_and_exit_2(args, name):
     res = runner.invoke(app, ["stiffness", "--layers", "2", *args])
     assert res.exit_code == 2, res.output
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and ("--" + name.replace("_", "-")) in lines[0], res.stderr
+
+
+def test_a_mount_from_the_cli_is_the_same_record_with_its_compliance_in_series(paper_test):
+    report, _ = paper_test
+    res = runner.invoke(app, ["stiffness", "--model", "physics", "--layers", "2", "--cone-angle", "45",
+                              "--protocol", "paper", "--mount", "2000", "--json"])
+    assert res.exit_code == 0, res.output
+    body, mounted = report["protocol"], json.loads(res.stdout)["protocol"]
+    f = np.array(body["curve"]["force_N"])
+    np.testing.assert_allclose(mounted["curve"]["force_N"], f, rtol=1e-12)
+    np.testing.assert_allclose(mounted["curve"]["stroke_mm"], np.array(body["curve"]["stroke_mm"]) + f / 2.0,
+                               rtol=1e-12, atol=1e-12)                          # F / (2000 N/m) in mm
+    k = body["tangent_at_rest_N_per_m"]
+    assert mounted["tangent_at_rest_N_per_m"] == pytest.approx(1 / (1 / k + 1 / 2000), rel=1e-12)
+    assert mounted["mount_stiffness_N_per_m"] == 2000 and body["mount_stiffness_N_per_m"] is None
+    text = runner.invoke(app, ["stiffness", "--model", "physics", "--layers", "2", "--cone-angle", "45",
+                               "--protocol", "paper", "--mount", "2000"])
+    assert "2000 N/m in series (--mount: not mechanics" in text.stdout
 
 
 def test_the_api_reports_the_same_virtual_test(paper_test):

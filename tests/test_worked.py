@@ -60,6 +60,18 @@ def test_a_spring_loads_on_the_virgin_curve_and_reloads_on_the_secant_it_remembe
     assert _moment(springs, y) == pytest.approx(_moment(elastic, y))                      # as folded again
 
 
+@pytest.mark.parametrize("count", [0, 1.5, True])
+def test_a_bad_cycle_count_is_a_spec_error_before_any_solve(count):
+    class NoSolver:                      # any use of the solver would fail loudly
+        pass
+
+    with pytest.raises(SpecError) as err:
+        cycles(NoSolver(), 1.0, count=count)
+    assert err.value.parameter == "count" and err.value.feasible == "count = 2"
+    assert str(err.value).startswith(f"count: = {count!r} cycles must be a whole number >= 1")
+    assert type(err.value) is SpecError                  # not a SolveError's "a finer mesh level" hint
+
+
 def test_an_elastic_sheet_repeats_its_first_cycle():
     unit = protocol.unit_spec(specimen(45.0), 1)
     legs = cycles(path_solver(unit, 1, sheet_preset("synthetic-paper-8mil"), contact=True), 1.0, count=2, steps=4)

@@ -119,8 +119,15 @@ def _protocol_rows(t: dict) -> list[tuple[str, str]]:
                                  f"the {t['travel_mm']:.1f} mm travel"),
             ("  tangent at rest", f"{t['tangent_at_rest_N_per_m']:.1f} N/m ({whose}; the chain on the path's "
                                   f"mesh, before scaling: {t['unscaled_chain_tangent_N_per_m']:.1f} N/m)"),
-            ("  record ends", f"{t['reached_stroke_mm']:.2f} mm: {t['stopped']}")] + _rest_rows(chain["parts"]) \
+            ("  record ends", f"{t['reached_stroke_mm']:.2f} mm: {t['stopped']}")] + _mount_rows(t) \
+        + _rest_rows(chain["parts"]) \
         + _worked_rows(chain["parts"], t.get("cycle", 1))
+
+
+def _mount_rows(t: dict) -> list[tuple[str, str]]:
+    k = t.get("mount_stiffness_N_per_m")
+    return [] if k is None else [("  mount", f"{k:g} N/m in series (--mount: not mechanics; the K and the "
+                                             "record above include it)")]
 
 
 def _rest_rows(parts: dict) -> list[tuple[str, str]]:
@@ -190,6 +197,9 @@ def stiffness(
                                                                    "chain [1].")] = 1,
     cycle: Annotated[int, typer.Option("--cycle", help="The loading the virtual test records: 2 after one cycle "
                                                        "to solid (a sheet whose creases yield remembers it) [1].")] = 1,
+    mount: Annotated[Optional[float], typer.Option(
+        "--mount", help="Virtual test: a compliance of N/m in series with the spring, one the mechanics does not "
+                        "explain (a hypothesis to test against your data; never a default).")] = None,
     as_json: JsonOpt = False, plot: PlotOpt = None, csv: CsvOpt = None, force: ForceOpt = False,
     allow_large: AllowLargeOpt = False,
 ) -> None:
@@ -207,7 +217,7 @@ def stiffness(
     result = jobs.stiffness(chosen, model=_model(calibration, model, sheet, level, twist), springs=springs,
                             stacked=stacked, hookean_fraction=hookean_fraction, plot=plot is not None,
                             csv=csv is not None, allow_large=allow_large, path=path, path_level=path_level,
-                            protocol=protocol, unit_layers=unit_layers, cycle=cycle)
+                            protocol=protocol, unit_layers=unit_layers, cycle=cycle, mount=mount)
     warn(result)
     report = dict(result.report)
     if plot is not None:

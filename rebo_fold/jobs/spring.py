@@ -81,7 +81,8 @@ def _about(model: Any, pred: Any) -> dict[str, str]:
 def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: int = 1,
               hookean_fraction: float | None = None, plot: bool = False, csv: bool = False,
               allow_large: bool = False, path: float | None = None, path_level: int = 1,
-              protocol: str | None = None, unit_layers: int = 1, cycle: int = 1) -> JobResult[StiffnessValues]:
+              protocol: str | None = None, unit_layers: int = 1, cycle: int = 1,
+              mount: float | None = None) -> JobResult[StiffnessValues]:
     """Predicted stiffness (N/m), usable stroke, stored energy and stress-strain of a design.
 
     With ``plot`` the force-stroke PNG is a single file (role ``plot``), with ``csv`` the sampled
@@ -96,7 +97,9 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     (``stiffness.physics.protocol``: a chain of ``unit_layers``-layer paths on a mesh of ``path_level``) and
     reports its fitted K, Hookean share and R^2 under ``report["protocol"]``; its record is then the curve
     the CSV holds and the plot draws.  ``cycle`` (protocol only) is the loading it records: 2 after one
-    cycle to solid, which creases that yield (``Sheet.crease_yield_deg``) remember.
+    cycle to solid, which creases that yield (``Sheet.crease_yield_deg``) remember.  ``mount`` (N/m,
+    protocol only, never a default) puts a linear compliance the mechanics does not explain in series with
+    the spring (``protocol.with_mount``): a hypothesis to try against a lab's data, not a design number.
     """
     from ..pattern.double import DoubleSpec
     from ..stiffness.combine import robot_stiffness, series
@@ -113,13 +116,15 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     path_level = whole(path_level, "path_level", 1, 40, example=1)
     if protocol is not None:
         protocol = _protocol(protocol, path, model, design, unit_layers, path_level, allow_large)
-    elif unit_layers != 1 or cycle != 1:
-        key = "unit_layers" if unit_layers != 1 else "cycle"
+    elif unit_layers != 1 or cycle != 1 or mount is not None:
+        key = "unit_layers" if unit_layers != 1 else "cycle" if cycle != 1 else "mount"
         raise SpecError(key, "sets the virtual test, which only protocol asks for",
                         f"protocol = paper with it, or leave {key} out")
     from ..stiffness.physics.protocol import MAX_CYCLE
 
     cycle = whole(cycle, "cycle", 1, MAX_CYCLE, example=2)
+    if mount is not None:
+        mount = number(mount, "mount", 0.0, 1e7, lo_open=True, unit="N/m", example=2000)
     if path is None and protocol is None and path_level != 1:
         raise SpecError("path_level", "sets the mesh of the nonlinear path, which only path or protocol asks "
                         "for", "path = 20 with it, or leave path_level out")
@@ -157,7 +162,8 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     if protocol is not None:
         from ..stiffness.physics.protocol import virtual_test
 
-        test = virtual_test(design, model, level=path_level, unit_layers=unit_layers, cycle=cycle)
+        test = virtual_test(design, model, level=path_level, unit_layers=unit_layers, cycle=cycle,
+                            mount_stiffness=mount)
         report["protocol"] = test.to_dict()
     out = OutputSet("stiffness")
     if plot:

@@ -232,8 +232,10 @@ def chain(strokes: Any, forces: Any, units: int, spread: float = STRENGTH_SPREAD
         path_f.append(f)
         collapsed += 1
         if not len(past):
+            nth = ("first", "second", "third")[k] if k < 3 else f"{k + 1}th"
             ended = ("every unit gave way; the record ends where the unit's does" if k + 1 == units else
-                     f"unit {k + 1}'s record ended before the next unit's peak: the chain stops there")
+                     f"the {nth} unit to give way reached the end of its path before the next one gave way: "
+                     "the record ends there")
             break
     s_all, f_all = np.concatenate(path_s), np.concatenate(path_f)
     rec_s, rec_f = record(s_all, f_all)

@@ -105,7 +105,7 @@ def cycles(solver, stroke: float, count: int = 2, steps: int = 20, first_step: f
     ``strict`` False a loading that cannot (a snap displacement control cannot follow) turns back there
     instead, saying so, and the later cycles turn at that stroke too."""
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-        raise SolveError("cycles", f"count = {count!r} must be a whole number >= 1")
+        raise SpecError("count", f"= {count!r} cycles must be a whole number >= 1", "count = 2")
     x, R, f, K, lu, k0 = solver._at_rest(stroke)
     scale, ds_max = abs(k0) * stroke, stroke / steps
     s, tangent = 0.0, k0 * 1e3
