@@ -23,7 +23,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from rebo_fold.outputs import atomic_write
+from rebo_fold.outputs import atomic_write, save_figure
 
 ROOT = Path(__file__).resolve().parent.parent
 RELAXATIONS = (0.25, 0.5)
@@ -100,8 +100,7 @@ def _figure(summary: dict, path: Path) -> None:
         ax.grid(alpha=0.3)
     fig.suptitle(f"crease relaxation r: share of its fold a crease's natural angle opened (unit level "
                  f"{summary['level']})", fontsize=9)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+from rebo_fold.outputs import atomic_write
 from rebo_fold.stiffness.physics import calibration
 
 
@@ -31,7 +32,7 @@ def main() -> None:
 
         u = calibration.uncertainty(calibration.load_fit(), log=lambda s: print(s, file=sys.stderr, flush=True))
         path = Path(calibration.__file__).with_name(calibration.UNCERTAINTY_FILE)
-        path.write_text(json.dumps(u, indent=2) + "\n")
+        atomic_write(path, (json.dumps(u, indent=2) + "\n").encode())
         print(f"wrote {path}: relative 1-sigma of K {u['relative_sigma']:.1%} at worst")
         return
     t0 = time.perf_counter()

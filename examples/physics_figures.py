@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rebo_fold.outputs import save_figure
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness.physics import calibration, scaling
 from rebo_fold.stiffness.physics.assemble import System
@@ -87,7 +88,7 @@ def _convergence_part(args, out, plt) -> None:
     ax.grid(alpha=0.3)
     ax.set_title("Convergence of K (8 layers)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(out / "physics-convergence.png")
+    save_figure(fig, out / "physics-convergence.png")
     plt.close(fig)
 
 
@@ -115,7 +116,7 @@ def _calibration_part(out, plt) -> None:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "physics-calibration.png")
+    save_figure(fig, out / "physics-calibration.png")
     plt.close(fig)
 
     # energy split along beta
@@ -133,7 +134,7 @@ def _calibration_part(out, plt) -> None:
     ax.set_ylabel("share of strain energy")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "physics-energy.png")
+    save_figure(fig, out / "physics-energy.png")
     plt.close(fig)
 
 
@@ -165,7 +166,7 @@ def _scaling_part(out, plt) -> None:
     axes.ravel()[-1].axis("off")
     fig.suptitle(f"Scaling of K (N/m) around the reference spring ({sheet.name})", fontsize=10)
     fig.tight_layout()
-    fig.savefig(out / "physics-scaling.png")
+    save_figure(fig, out / "physics-scaling.png")
     plt.close(fig)
 
 

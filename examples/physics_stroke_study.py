@@ -18,6 +18,7 @@ import argparse
 import json
 import time
 
+from rebo_fold.outputs import atomic_write
 from rebo_fold.stiffness.physics import calibration
 from rebo_fold.stiffness.physics.nonlinear import path_solve
 
@@ -64,8 +65,7 @@ def main() -> None:
                 print(f", secant at {int(100 * f)} % {hi[1][f] / lo[1][f]:.2f}", end="")
         print(f"; the paper's law: {calibration.law(45.0) / calibration.law(25.0):.2f}")
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(paths, fh)
+        atomic_write(args.json, json.dumps(paths).encode())
 
 
 if __name__ == "__main__":

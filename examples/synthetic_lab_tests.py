@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from rebo_fold.outputs import atomic_write
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness.physics.lab import synthetic_record
 
@@ -20,19 +21,18 @@ HERE = Path(__file__).resolve().parent / "lab_tests"
 
 
 def main() -> None:
-    HERE.mkdir(exist_ok=True)
     for n in (1, 2, 4):
         spec = ReboSpec(cone_angle=45.0, tuck=6.0, n_layers=n)
         s, f = synthetic_record(spec, FACTOR, ENDS, seed=n)
-        (HERE / f"n{n}.toml").write_text(f"# synthetic specimen: the paper's geometry at 45 deg, {n} layer(s)\n"
-                                         f"[spring]\ncone_angle = 45.0\ntuck = 6.0\nn_layers = {n}\n")
+        atomic_write(HERE / f"n{n}.toml", (f"# synthetic specimen: the paper's geometry at 45 deg, {n} layer(s)\n"
+                                           f"[spring]\ncone_angle = 45.0\ntuck = 6.0\nn_layers = {n}\n").encode())
         if n == 2:
             rows = "".join(f'"{i * 0.1:.1f}","{-x:.4f}","{-y / 1000:.6f}"\n' for i, (x, y) in enumerate(zip(s, f)))
             text = '"Time","Extension","Load"\n"(s)","(mm)","(kN)"\n' + rows
         else:
             text = f"# synthetic test: factor {FACTOR}, ends {ENDS} mm/N\nstroke_mm,force_N\n" + "".join(
                 f"{x:.4f},{y:.4f}\n" for x, y in zip(s, f))
-        (HERE / f"n{n}.csv").write_text(text)
+        atomic_write(HERE / f"n{n}.csv", text.encode())
         print(HERE / f"n{n}.csv")
 
 

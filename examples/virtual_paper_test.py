@@ -19,6 +19,8 @@ import sys
 import time
 from pathlib import Path
 
+from rebo_fold.outputs import atomic_write, save_figure
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -58,8 +60,7 @@ def main() -> None:
                          "stopped": pair.stopped},
         "units": "N/m; hookean_fraction of the travel (rest length to solid)",
     }
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(summary, indent=2) + "\n")
+    atomic_write(args.json, (json.dumps(summary, indent=2) + "\n").encode())
     print("| beta (deg) | law K | model tangent K | virtual test K | Hookean share of travel | record ends |")
     print("| ---: | ---: | ---: | ---: | ---: | --- |")
     for r in rows:
@@ -91,8 +92,7 @@ def _figure(curves, rows, path: Path) -> None:
     ax.set_title("the paper's test, done virtually (solid) against the paper's law (dotted)", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, bbox_inches="tight")
+    save_figure(fig, path, bbox_inches="tight")
     plt.close(fig)
 
 

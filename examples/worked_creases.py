@@ -24,7 +24,7 @@ import sys
 import time
 from pathlib import Path
 
-from rebo_fold.outputs import atomic_write
+from rebo_fold.outputs import atomic_write, save_figure
 
 ROOT = Path(__file__).resolve().parent.parent
 BETAS = (25.0, 45.0)
@@ -140,8 +140,7 @@ def _figure(summary: dict, path: Path) -> None:
     axes[0].legend(fontsize=7)
     fig.suptitle(f"worked creases: bilinear yield, {summary['softening']:g} of the stiffness left, secant "
                  "reloading (level 1, ply contact)", fontsize=9)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
 
 
 if __name__ == "__main__":

@@ -130,6 +130,15 @@ def atomic_write(path: str | Path, data: bytes) -> None:
         raise
 
 
+def save_figure(fig: Any, path: str | Path, **savefig: Any) -> None:
+    """A matplotlib figure written to ``path`` as ``atomic_write`` writes (its format from the suffix)."""
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format=Path(path).suffix.lstrip(".") or "png", **savefig)
+    atomic_write(path, buf.getvalue())
+
+
 def targets(result: Any, out_dir: str | Path) -> list[Path]:
     """Where each bundle file and the manifest would go (refusing paths that leave ``out_dir``)."""
     root = Path(out_dir).resolve()
