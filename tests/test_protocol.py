@@ -213,6 +213,38 @@ def test_the_api_reports_the_same_virtual_test(paper_test):
         assert bad.status_code in (400, 422) and "path_level" in bad.text
 
 
+def test_the_api_takes_a_mount_a_cycle_and_a_sheet_table_as_the_cli_does(paper_test, tmp_path):
+    from fastapi.testclient import TestClient
+
+    from rebo_fold.server import create_app
+
+    report, _ = paper_test
+    body = {"n_layers": 2, "cone_angle_deg": 45, "model": "physics"}
+    sheet = {"E_MPa": 3500.0, "nu": 0.3, "thickness": 0.25, "crease_width": 0.5, "name": "lab card"}
+    (tmp_path / "card.toml").write_text("[sheet]\n" + "".join(
+        f"{k} = {v!r}\n" if isinstance(v, float) else f'{k} = "{v}"\n' for k, v in sheet.items()))
+    with TestClient(create_app(), base_url="http://127.0.0.1") as client:
+        reply = client.post("/api/stiffness", json={**body, "protocol": "paper", "mount_N_per_m": 2000})
+        assert reply.status_code == 200, reply.text
+        t, plain = reply.json()["report"]["protocol"], report["protocol"]
+        f = np.array(plain["curve"]["force_N"])
+        np.testing.assert_allclose(t["curve"]["stroke_mm"], np.array(plain["curve"]["stroke_mm"]) + f / 2.0,
+                                   rtol=1e-12, atol=1e-12)
+        card = client.post("/api/stiffness", json={**body, "sheet": sheet})
+        assert card.status_code == 200, card.text
+        refused = {name: client.post("/api/stiffness", json={**body, **extra}) for name, extra in (
+            ("sheet", {"model": "paper", "sheet": sheet}), ("cycle", {"cycle": 2}),
+            ("sheet.E", {"sheet": {**sheet, "E": "stiff"}}), ("sheet.thickness", {"sheet": {"E_MPa": 3500.0}}))}
+    res = runner.invoke(app, ["stiffness", "--model", "physics", "--layers", "2", "--cone-angle", "45",
+                              "--sheet", str(tmp_path / "card.toml"), "--json"])
+    assert res.exit_code == 0, res.output
+    k_cli = json.loads(res.stdout)["prediction"]["stiffness_N_per_m"]
+    assert card.json()["report"]["prediction"]["stiffness_N_per_m"] == pytest.approx(k_cli, rel=1e-12)
+    assert k_cli != pytest.approx(report["prediction"]["stiffness_N_per_m"], rel=0.01)    # the sheet counts
+    for name, reply in refused.items():
+        assert reply.status_code == 422 and reply.json()["parameter"].startswith(name.split(".")[0]), reply.text
+
+
 def test_the_chain_of_one_layer_units_against_a_full_three_layer_path():
     """The chain's approximation, measured: three one-layer units in series against the three-layer shell
     (45 deg, level 1).  Their fitted K relative to their own tangent at rest (what the scale keeps) agree

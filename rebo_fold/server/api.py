@@ -21,6 +21,7 @@ from fastapi.responses import JSONResponse, Response
 from pydantic import BaseModel
 
 from .. import jobs
+from ..errors import SpecError
 from ..formats.strict_json import json_ready
 from ..jobs.inputs import Design, design_in_text, overrides, resolve_design
 from ..outputs import JobResult
@@ -246,9 +247,16 @@ async def preview_file(path: str, body: PreviewIn, request: Request) -> Response
 
 # --------------------------------------------------------------------------- stiffness
 
-def _model(key: str, calibration: Any) -> Any:
+def _model(key: str, calibration: Any, sheet: str | dict[str, Any] | None = None) -> Any:
     from ..stiffness.registry import get_model
 
+    if sheet is not None:
+        from ..jobs.inputs import stiffness_model
+        from ..stiffness.physics.sheet import Sheet
+
+        if key != "physics":
+            raise SpecError("sheet", "applies to the physics model only", "model = physics")
+        return stiffness_model("physics", sheet=sheet if isinstance(sheet, str) else Sheet.from_mapping(sheet))
     if calibration is None:
         return get_model(key)
     from ..stiffness.calibration import fit_calibration
@@ -259,21 +267,21 @@ def _model(key: str, calibration: Any) -> Any:
 
 def _stiffness(body: StiffnessIn, request: Request) -> JobResult[Any]:
     design, _ = design_of(body)
-    model = _model(body.model, body.calibration)
+    model = _model(body.model, body.calibration, body.sheet)
     inputs = {"design": design.to_dict(), "model": body.model,
               "calibration": body.calibration.model_dump() if body.calibration else None,
               "springs": body.springs, "stacked": body.stacked, "hookean": body.hookean_fraction, "plot": body.plot,
-              "protocol": body.protocol, "path_level": body.path_level}
+              "protocol": body.protocol, "path_level": body.path_level, "cycle": body.cycle,
+              "mount": body.mount_N_per_m, "sheet": body.sheet}
+    options: dict[str, Any] = dict(springs=body.springs, stacked=body.stacked, hookean_fraction=body.hookean_fraction,
+                                   protocol=body.protocol, path_level=body.path_level, cycle=body.cycle,
+                                   mount=body.mount_N_per_m)
 
     def call() -> JobResult[Any]:
         if not body.plot:
-            return jobs.stiffness(design, model=model, springs=body.springs, stacked=body.stacked,
-                                  hookean_fraction=body.hookean_fraction, protocol=body.protocol,
-                                  path_level=body.path_level)
+            return jobs.stiffness(design, model=model, **options)
         with PYPLOT:
-            return jobs.stiffness(design, model=model, springs=body.springs, stacked=body.stacked,
-                                  hookean_fraction=body.hookean_fraction, plot=True, protocol=body.protocol,
-                                  path_level=body.path_level)
+            return jobs.stiffness(design, model=model, plot=True, **options)
 
     return run(request, "stiffness", inputs, call)
 

@@ -129,6 +129,13 @@ class StiffnessIn(DesignIn):
     protocol: Protocol | None = Field(None, description="'paper': also run the paper's compression test "
                                       "virtually (physics model; like --protocol paper; tens of seconds).")
     path_level: Int = Field(1, description="Mesh level of the virtual test's unit paths (like --path-level).")
+    cycle: Int = Field(1, description="The loading the virtual test records: 2 after one cycle to solid (like "
+                       "--cycle; a sheet whose creases yield remembers it).")
+    mount_N_per_m: Float | None = Field(None, description="A compliance in series with the spring in the "
+                                        "virtual test, one the mechanics does not explain (like --mount).")
+    sheet: str | dict[str, Float | str] | None = Field(
+        None, description="Physics model: a preset sheet's name, or a sheet table with the keys of a --sheet "
+                          "TOML file (E_MPa, nu, thickness, crease_width, crease_yield_deg, ...).")
 
 
 class DesignTargetIn(Request):
