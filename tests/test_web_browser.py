@@ -157,7 +157,7 @@ def test_dragging_the_cone_angle_slider_redraws_the_pattern_and_the_stiffness(wa
     assert watched.console_errors() == []
 
 
-def test_the_mesh_and_the_stiffness_are_asked_for_once_the_pattern_has_answered(watched):
+def test_the_rest_is_asked_for_once_the_pattern_has_answered(watched):
     """The server's jobs share one interpreter and the plots this page's one thread: the pattern goes first."""
     page = watched.page
     single_layer(page)
@@ -169,8 +169,7 @@ def test_the_mesh_and_the_stiffness_are_asked_for_once_the_pattern_has_answered(
                             ".map(e => [e.name.split('/api/')[1], [e.startTime, e.responseEnd]]))")
     assert {"info", "pattern", "fold/mesh", "stiffness"} <= set(timings)
     pattern_done = timings["pattern"][1]
-    assert timings["info"][0] < pattern_done
-    assert timings["fold/mesh"][0] >= pattern_done and timings["stiffness"][0] >= pattern_done
+    assert all(timings[path][0] >= pattern_done for path in ("info", "fold/mesh", "stiffness"))
     assert page.get_attribute("#status", "class") == "status ok"
     assert watched.console_errors() == []
 

@@ -984,27 +984,24 @@ async function update() {
   writeUrl(replace);
   if (state.strokeInUse) loadMotion(generation, design, strokeModel());    // a control in use: its motion too
   else renderStroke();
-  // The pattern is asked for first and the 3D mesh and the stiffness once it has answered: the server's
-  // jobs share one interpreter, and their plots would hold up the pattern's drawing in this one.
-  let patternAnswered;
-  const afterPattern = new Promise((done) => { patternAnswered = done; });
-  const thenAsk = (ask) => () => afterPattern.then(() => {
+  // The pattern is asked for and drawn first, the rest once it is: the server's jobs share one interpreter,
+  // and the plots would hold up the pattern's drawing in this one.
+  // a refusal reaches the status line (the first by STATUS_ORDER); its panel keeps its last picture, greyed
+  const patternDrawn = panel("pattern-panel", generation, "pattern", design,
+    () => apiJson("/api/pattern", { ...design, formats: ["svg"], profile: "laser", inline: true }, designSignal()),
+    (reply) => showPatterns(reply.files));
+  const after = (ask) => () => patternDrawn.then(() => {
     if (generation !== state.generation) throw new Error("a newer design is on show");  // never sent
     return ask();
   });
-  // a refusal reaches the status line (the first by STATUS_ORDER); its panel keeps its last picture, greyed
   await Promise.all([
-    panel("derived-panel", generation, "info", design, () => apiJson("/api/info", design, designSignal()),
+    patternDrawn,
+    panel("derived-panel", generation, "info", design, after(() => apiJson("/api/info", design, designSignal())),
           (reply) => showDerived(reply.report)),
-    panel("pattern-panel", generation, "pattern", design,
-          () => apiJson("/api/pattern", { ...design, formats: ["svg"], profile: "laser", inline: true },
-                        designSignal()).finally(patternAnswered),
-          (reply) => showPatterns(reply.files)),
-    panel("fold-panel", generation, "mesh", design,
-          thenAsk(() => apiJson("/api/fold/mesh", design, designSignal())), showMesh),
+    panel("fold-panel", generation, "mesh", design, after(() => apiJson("/api/fold/mesh", design, designSignal())),
+          showMesh),
     panel("stiffness-panel", generation, null, design,
-          thenAsk(() => Promise.all(state.models.map((model) => (model.live ? stiffnessOf(design, model)
-                                                                              : { model })))),
+          after(() => Promise.all(state.models.map((model) => (model.live ? stiffnessOf(design, model) : { model })))),
           (answers) => { state.stiffness = { generation, design, answers }; return showStiffness(answers); }),
   ]);
 }
