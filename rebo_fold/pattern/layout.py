@@ -87,7 +87,7 @@ class CreasePattern:
         for name in ("vertices_coords", "vertices_rows", "vertices_slots", "edges_vertices", "edges_class",
                      "extra_rest"):
             object.__setattr__(self, name, frozen(getattr(self, name)))
-        object.__setattr__(self, "faces_vertices", tuple(tuple(int(v) for v in f) for f in self.faces_vertices))
+        object.__setattr__(self, "faces_vertices", tuple(tuple(map(int, f)) for f in self.faces_vertices))
         object.__setattr__(self, "edges_foldAngle", frozen(fold_angles(self, self.rest_coords())))
 
     @cached_property
@@ -208,19 +208,27 @@ def _edges(vid: np.ndarray, n: int, n_layers: int) -> tuple[np.ndarray, np.ndarr
 
 def _faces(vid: np.ndarray) -> list[tuple[int, ...]]:
     quads = np.stack([vid[:-1, :-1], vid[:-1, 1:], vid[1:, 1:], vid[1:, :-1]], axis=-1).reshape(-1, 4)
-    faces = []
-    for q in quads.tolist():
-        loop = [v for i, v in enumerate(q) if v != q[i - 1]]   # drop merged corners
-        faces.append(tuple(loop))
+    kept = quads != np.roll(quads, 1, axis=1)                    # drop merged corners (tuck 0)
+    faces = list(map(tuple, quads.tolist()))
+    for i in np.flatnonzero(~kept.all(axis=1)).tolist():
+        faces[i] = tuple(quads[i][kept[i]].tolist())
     return faces
+
+
+def _by_size(faces: Sequence[tuple[int, ...]]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(face indices, (F, k) vertex loops) for each face size k present."""
+    sizes = np.fromiter(map(len, faces), dtype=int, count=len(faces))
+    out = []
+    for size in np.unique(sizes).tolist():
+        idx = np.flatnonzero(sizes == size)
+        out.append((idx, np.array([faces[i] for i in idx.tolist()], dtype=int).reshape(len(idx), size)))
+    return out
 
 
 def face_normals(coords: np.ndarray, faces: Sequence[tuple[int, ...]]) -> np.ndarray:
     """Unit normals by Newell's method (any planar polygon, CCW -> +normal)."""
     normals = np.zeros((len(faces), 3))
-    for size in {len(f) for f in faces}:
-        idx = [i for i, f in enumerate(faces) if len(f) == size]
-        loops = np.asarray([faces[i] for i in idx])
+    for idx, loops in _by_size(faces):
         p = coords[loops]
         q = np.roll(p, -1, axis=1)
         normals[idx] = np.cross(p, q).sum(axis=1)
@@ -231,11 +239,10 @@ def edge_faces(pat: CreasePattern) -> np.ndarray:
     """(E, 2) indices of the face left of each edge (a->b) and right of it; -1 if none."""
     n_v = len(pat.vertices_coords)
     keys, owners = [], []
-    for fi, loop in enumerate(pat.faces_vertices):
-        for i, a in enumerate(loop):
-            keys.append(a * n_v + loop[(i + 1) % len(loop)])
-            owners.append(fi)
-    keys_a, owners_a = np.asarray(keys), np.asarray(owners)
+    for idx, loops in _by_size(pat.faces_vertices):           # each directed side a->b of every face
+        keys.append((loops * n_v + np.roll(loops, -1, axis=1)).ravel())
+        owners.append(np.repeat(idx, loops.shape[1]))
+    keys_a, owners_a = np.concatenate(keys), np.concatenate(owners)
     order = np.argsort(keys_a)
     keys_a, owners_a = keys_a[order], owners_a[order]
     e = pat.edges_vertices
