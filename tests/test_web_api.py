@@ -347,7 +347,7 @@ def test_a_huge_body_is_refused_before_it_is_read(client):
 # --------------------------------------------------------------------------- schema and cache
 
 UNITLESS = {"n_sides", "n_layers", "springs", "stacked", "hookean_fraction", "curve_points", "top", "pick", "count",
-            "order", "mesh_resolution", "path_level"}
+            "order", "mesh_resolution", "path_level", "cycle"}
 UNIT_ENDINGS = ("_mm", "_deg", "_N_per_m", "_N_m", "_percent")
 
 

@@ -1,6 +1,6 @@
 """The page and everything it loads, all from installed files: nothing comes from the network.
 
-``/`` is the designer (``static/index.html``, one script, one stylesheet);
+``/`` is the designer (``static/index.html``, its scripts and one stylesheet);
 ``/vendor/plotly.min.js`` is the plotly.js that the ``plotly`` package ships;
 ``/docs`` is Swagger UI from the files the ``swagger-ui-bundle-v2`` package
 ships, instead of FastAPI's default CDN copy.
@@ -24,6 +24,7 @@ from fastapi.responses import HTMLResponse, Response
 from fastapi.staticfiles import StaticFiles
 
 STATIC = Path(__file__).resolve().parent / "static"
+PAGE_FILES = frozenset(p.name for p in STATIC.iterdir() if p.suffix in (".html", ".js", ".css"))
 TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8", ".css": "text/css"}
 router = APIRouter(include_in_schema=False)
 
@@ -67,7 +68,7 @@ def index(request: Request) -> Response:
 
 @router.get("/static/{name}")
 def static(name: str, request: Request) -> Response:
-    if name not in {"app.js", "style.css", "index.html"}:
+    if name not in PAGE_FILES:
         raise HTTPException(404, "no such file")
     return static_reply(request, STATIC / name, "no-cache")
 
