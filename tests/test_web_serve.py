@@ -137,14 +137,13 @@ def test_a_real_server_refuses_a_foreign_host_and_serves_an_allowed_one(tmp_path
         stop(proc)
 
 
-def test_sigterm_refuses_the_queue_abandons_running_jobs_after_the_grace_and_exits_0(tmp_path):
+def four_physics_solves(url: str) -> tuple[dict[int, object], list]:
+    """Four physics solves (seconds each) on threads, started: each thread's answer or transport error."""
     import threading
 
-    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
-    proc, url = start(["--port", "0", "--grace", "1"], tmp_path, env)
     answers: dict[int, object] = {}
 
-    def physics(i: int) -> None:          # seconds each: two run (the heavy lane's slots), two wait
+    def physics(i: int) -> None:
         try:
             answers[i] = httpx.post(url + "api/stiffness", json={"model": "physics", "cone_angle_deg": 30 + i},
                                     timeout=120)
@@ -154,10 +153,11 @@ def test_sigterm_refuses_the_queue_abandons_running_jobs_after_the_grace_and_exi
     clients = [threading.Thread(target=physics, args=(i,)) for i in range(4)]
     for client in clients:
         client.start()
-    deadline = time.monotonic() + 30
-    while httpx.get(url + "api/queue").json()["heavy"]["waiting"] < 2:
-        assert time.monotonic() < deadline, "the jobs never queued"
-        time.sleep(0.1)
+    return answers, clients
+
+
+def sigterm_within_the_grace(proc: subprocess.Popen, clients: list) -> str:
+    """SIGTERM to a server started with --grace 1: it exits 0 within the grace plus shutdown; its stderr."""
     sent = time.monotonic()
     proc.send_signal(signal.SIGTERM)
     _, rest = proc.communicate(timeout=60)
@@ -165,7 +165,19 @@ def test_sigterm_refuses_the_queue_abandons_running_jobs_after_the_grace_and_exi
     for client in clients:
         client.join()
     assert proc.returncode == 0, rest
-    assert took < 1 + 8, f"exited {took:.1f} s after SIGTERM with --grace 1"      # grace plus shutdown
+    assert took < 1 + 8, f"exited {took:.1f} s after SIGTERM with --grace 1"
+    return rest
+
+
+def test_sigterm_refuses_the_queue_abandons_running_jobs_after_the_grace_and_exits_0(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    proc, url = start(["--port", "0", "--grace", "1"], tmp_path, env)
+    answers, clients = four_physics_solves(url)          # two run (the heavy lane's slots), two wait
+    deadline = time.monotonic() + 30
+    while httpx.get(url + "api/queue").json()["heavy"]["waiting"] < 2:
+        assert time.monotonic() < deadline, "the jobs never queued"
+        time.sleep(0.1)
+    rest = sigterm_within_the_grace(proc, clients)
     assert re.search(r"abandoning [12] running job\(s\) after 1 s", rest), rest   # unless one finished in 1 s
     replies = [a for a in answers.values() if isinstance(a, httpx.Response)]
     refused = [r for r in replies if r.status_code == 503]
@@ -197,33 +209,13 @@ def test_workers_share_one_port_and_a_sigterm_stops_every_one_within_the_grace(t
     """Two workers on --port 0; four physics solves (seconds each) land where the kernel puts them; SIGTERM
     to the parent: each is refused at once (queued), or abandoned after the grace by the worker running it,
     and no worker outlives the parent."""
-    import threading
-
     env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
     proc, url = start(["--port", "0", "--workers", "2", "--grace", "1"], tmp_path, env)
     workers = children(proc.pid)
     assert len(workers) == 2
-    answers: dict[int, object] = {}
-
-    def physics(i: int) -> None:
-        try:
-            answers[i] = httpx.post(url + "api/stiffness", json={"model": "physics", "cone_angle_deg": 30 + i},
-                                    timeout=120)
-        except httpx.TransportError as exc:
-            answers[i] = exc
-
-    clients = [threading.Thread(target=physics, args=(i,)) for i in range(4)]
-    for client in clients:
-        client.start()
+    answers, clients = four_physics_solves(url)
     time.sleep(2.0)                          # every request admitted: running or queued in its worker
-    sent = time.monotonic()
-    proc.send_signal(signal.SIGTERM)
-    _, rest = proc.communicate(timeout=60)
-    took = time.monotonic() - sent
-    for client in clients:
-        client.join()
-    assert proc.returncode == 0, rest
-    assert took < 1 + 8, f"exited {took:.1f} s after SIGTERM with --grace 1"
+    rest = sigterm_within_the_grace(proc, clients)
     assert not any(alive(pid) for pid in workers)
     abandoned = sum(int(n) for n in re.findall(r"abandoning (\d+) running job\(s\) after 1 s", rest))
     lost = [a for a in answers.values() if isinstance(a, httpx.TransportError)]
