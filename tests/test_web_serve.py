@@ -278,16 +278,35 @@ def test_a_worker_that_dies_is_replaced_and_ctrl_c_still_stops_them_all(tmp_path
     assert not any(alive(pid) for pid in now)
 
 
-def test_a_worker_that_cannot_start_stops_the_server_with_exit_1(capfd):
-    from rebo_fold.server.workers import serve_workers
+def test_a_worker_that_cannot_start_stops_the_server_with_exit_1_and_says_why(capfd):
+    from rebo_fold.server.workers import hold_port, serve_workers, tcp_socket
 
-    def broken(sock) -> None:
+    def broken(listen) -> None:
         raise RuntimeError("no app")
 
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        assert serve_workers(sock, 2, broken) == 1
-    assert "a server worker ended exit 1 as it started; stopping the server" in capfd.readouterr().err
+    sock = tcp_socket(socket.AF_INET)
+    sock.bind(("127.0.0.1", 0))
+    with hold_port(sock) as held:
+        assert serve_workers(held, 2, broken) == 1
+    err = capfd.readouterr().err
+    assert "a server worker ended exit 1 as it started; stopping the server" in err
+    assert "RuntimeError: no app" in err                      # the worker's own traceback
+
+
+def test_workers_stop_when_their_parent_is_killed(tmp_path):
+    """A parent killed outright (no stop to pass on): its workers are told by the kernel and stop too."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    proc, url = start(["--port", "0", "--workers", "2", "--grace", "1"], tmp_path, env)
+    workers = children(proc.pid)
+    assert len(workers) == 2
+    proc.kill()
+    proc.communicate(timeout=30)
+    deadline = time.monotonic() + 20
+    while any(alive(pid) for pid in workers):
+        assert time.monotonic() < deadline, "workers outlived their parent"
+        time.sleep(0.2)
+    with pytest.raises(httpx.TransportError):
+        httpx.get(url + "api/fields", timeout=2)
 
 
 def rss_mb(pid: int) -> float:

@@ -97,14 +97,14 @@ def serve(
 
         if not can_fork():
             raise UserError(f"--workers: = {workers} needs a system that can fork (Linux, macOS); try --workers 1")
+    from ..server.workers import hold_port, tcp_socket
+
     # bind here, so a port in use is one clear line and --port 0 can print the port it got
-    family = socket.AF_INET6 if ":" in host else socket.AF_INET
-    # IPPROTO_TCP spelled out: asyncio sets TCP_NODELAY only on sockets that say so, and without it every
-    # reply (headers, then body) waits ~40 ms for the client's delayed ACK
-    sock = socket.socket(family, socket.SOCK_STREAM, socket.IPPROTO_TCP)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock = tcp_socket(socket.AF_INET6 if ":" in host else socket.AF_INET)
     try:
         sock.bind((host, port))
+        if workers > 1:
+            sock = hold_port(sock)
     except OSError as exc:
         sock.close()
         raise UserError(f"--port: cannot listen on {host}:{port} ({exc.strerror}); try another --port") from None
@@ -118,17 +118,17 @@ def serve(
     if workers > 1:
         from ..server.workers import serve_workers
 
-        code = serve_workers(sock, workers, lambda own: _serve_one(own, grace))
+        code = serve_workers(sock, workers, lambda listen: _serve_one(listen, grace))
     else:
-        _serve_one(sock, grace)
+        _serve_one(lambda: sock, grace)
     typer.echo("rebo: server stopped", err=True)
     if code:
         raise typer.Exit(code)
 
 
-def _serve_one(sock: Any, grace: float) -> None:
-    """One server process on ``sock`` until a stop: Ctrl-C or SIGTERM (uvicorn shuts down, then raises the
-    signal again for its caller: both end here)."""
+def _serve_one(listen: Any, grace: float) -> None:
+    """One server process on the socket ``listen()`` gives once the app is built, until a stop: Ctrl-C or
+    SIGTERM (uvicorn shuts down, then raises the signal again for its caller: both end here)."""
     import math
     import signal
 
@@ -141,6 +141,6 @@ def _serve_one(sock: Any, grace: float) -> None:
         served = create_app()
         # uvicorn's own timeout only backs up the grace timer (a job's thread cannot be cancelled anyway)
         config = uvicorn.Config(served, log_level="warning", timeout_graceful_shutdown=math.ceil(grace) + 5)
-        stopping_server(config, list(served.state.lanes.values()), grace).run(sockets=[sock])
+        stopping_server(config, list(served.state.lanes.values()), grace).run(sockets=[listen()])
     except (KeyboardInterrupt, _Stopped):
         pass
