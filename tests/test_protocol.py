@@ -234,7 +234,10 @@ def test_the_api_takes_a_mount_a_cycle_and_a_sheet_table_as_the_cli_does(paper_t
         assert card.status_code == 200, card.text
         refused = {name: client.post("/api/stiffness", json={**body, **extra}) for name, extra in (
             ("sheet", {"model": "paper", "sheet": sheet}), ("cycle", {"cycle": 2}),
-            ("sheet.E", {"sheet": {**sheet, "E": "stiff"}}), ("sheet.thickness", {"sheet": {"E_MPa": 3500.0}}))}
+            ("sheet.E", {"sheet": {**sheet, "E": "stiff"}}), ("sheet.thickness", {"sheet": {"E_MPa": 3500.0}}),
+            ("sheet.E_GPa", {"sheet": {**sheet, "E_GPa": "x"}}),
+            ("sheet", {"sheet": str(tmp_path / "card.toml")}),            # a path: the server reads no files
+            ("calibration", {"sheet": sheet, "calibration": {"points": [[25.0, 358.0], [45.0, 679.0]]}}))}
     res = runner.invoke(app, ["stiffness", "--model", "physics", "--layers", "2", "--cone-angle", "45",
                               "--sheet", str(tmp_path / "card.toml"), "--json"])
     assert res.exit_code == 0, res.output

@@ -250,13 +250,17 @@ async def preview_file(path: str, body: PreviewIn, request: Request) -> Response
 def _model(key: str, calibration: Any, sheet: str | dict[str, Any] | None = None) -> Any:
     from ..stiffness.registry import get_model
 
-    if sheet is not None:
+    if sheet is not None:        # a preset's name or a table: never a path (this is a server, not a shell)
         from ..jobs.inputs import stiffness_model
-        from ..stiffness.physics.sheet import Sheet
+        from ..stiffness.physics.sheet import Sheet, sheet_preset
 
         if key != "physics":
             raise SpecError("sheet", "applies to the physics model only", "model = physics")
-        return stiffness_model("physics", sheet=sheet if isinstance(sheet, str) else Sheet.from_mapping(sheet))
+        if calibration is not None:
+            raise SpecError("calibration", "fits the law to measured points; the physics model takes a sheet",
+                            "leave calibration out")
+        return stiffness_model("physics", sheet=sheet_preset(sheet) if isinstance(sheet, str)
+                               else Sheet.from_mapping(sheet))
     if calibration is None:
         return get_model(key)
     from ..stiffness.calibration import fit_calibration

@@ -36,7 +36,7 @@ RENAMED = {"stroke": "stroke_mm", "layers": "n_layers", "sides": "n_sides", "per
            "grid_step": "grid_step_deg", "d": "d_mm", "l_max": "l_max_mm", "l_min": "l_min_mm",
            "pulley_radius": "pulley_radius_mm", "torque_limit": "torque_limit_N_m", "max_cone_angle":
            "max_cone_angle_deg", "max_diameter": "max_diameter_mm", "kerf": "kerf_mm", "margin": "margin_mm",
-           "gap": "gap_mm", "overlap": "overlap_mm"}
+           "gap": "gap_mm", "overlap": "overlap_mm", "mount": "mount_N_per_m"}
 
 
 def field_of(parameter: str) -> str:

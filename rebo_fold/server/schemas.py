@@ -135,7 +135,7 @@ class StiffnessIn(DesignIn):
                                         "virtual test, one the mechanics does not explain (like --mount).")
     sheet: str | dict[str, Float | str] | None = Field(
         None, description="Physics model: a preset sheet's name, or a sheet table with the keys of a --sheet "
-                          "TOML file (E_MPa, nu, thickness, crease_width, crease_yield_deg, ...).")
+                          "TOML file (E_MPa, nu, thickness, crease_width, crease_yield_deg, ...); not a path.")
 
 
 class DesignTargetIn(Request):

@@ -123,18 +123,26 @@ class Sheet:
         aliases = {"E": "E_MPa", "E_GPa": None, "t": "thickness", "poisson": "nu", "w_c": "crease_width",
                    "grammage_gsm": None, "end_compliance_mm_per_N": "end_compliance"}
         clean: dict[str, Any] = {"name": name}
+        def number(key: str) -> float:        # a value this method computes with (the rest: __post_init__)
+            value = data[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise SpecError(f"sheet.{key}", f"must be a finite number, got {value!r}", f"{key} = 1")
+            return float(value)
+
         for key, value in data.items():
             if key == "E_GPa":
-                clean["E_MPa"] = float(value) * 1000.0
+                clean["E_MPa"] = number(key) * 1000.0
                 continue
             if key == "grammage_gsm":
                 continue       # derived below from density if both are given
             target = aliases.get(key, key)
             if target not in fields:
                 raise SpecError(f"sheet.{key}", "unknown sheet key", "one of " + ", ".join(sorted(fields)))
-            clean[target] = value
+            clean[target] = str(value) if target in ("name", "source") else value
         if "grammage_gsm" in data and "density" not in data and "thickness" in clean:
-            clean["density"] = float(data["grammage_gsm"]) / float(clean["thickness"])
+            thickness = number("thickness" if "thickness" in data else "t")
+            if thickness > 0:                  # else __post_init__ refuses the thickness
+                clean["density"] = number("grammage_gsm") / thickness
         missing = [k for k in ("E_MPa", "nu", "thickness", "crease_width") if k not in clean]
         if missing:
             raise SpecError(f"sheet.{missing[0]}", "is required", f"{missing[0]} = ...")
