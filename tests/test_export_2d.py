@@ -356,3 +356,16 @@ def test_a_chain_stops_at_a_vertex_of_three_edges_even_when_one_of_them_stands_a
     chains = chain_edges(edges, coords)
     assert [c.tolist() for c in chains] == [[[0, 0], [10, 1], [20, 0]], [[20, 0], [30, 2], [10, 20]],
                                             [[20, 0], [12, -30]]]
+
+
+def test_every_coordinate_is_written_as_it_is_formatted_even_a_negative_zero():
+    """The SVG writer formats each coordinate once; 0.0 and -0.0 are one key of that memo but two texts."""
+    from rebo_fold.formats.drawing import Drawing, Path2D
+    from rebo_fold.formats.svg import _num, drawing_to_svg
+
+    prof = PROFILES["laser"]
+    lines = [Path2D(Operation.MOUNTAIN, [[0.0, 1.0], [5.0, 2.0]]),
+             Path2D(Operation.MOUNTAIN, [[-0.0, 3.0], [5.0, 4.0]])]
+    svg = ET.fromstring(drawing_to_svg(Drawing(10.0, 10.0, lines, [], "t", "d"), prof))
+    written = [el.get("x1") for el in svg.iter("{http://www.w3.org/2000/svg}line")]
+    assert written == [_num(0.0), _num(-0.0)] == ["0", "-0"]

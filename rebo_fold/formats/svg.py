@@ -43,6 +43,8 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
     numbers: dict[float, str] = {}             # a pattern repeats its coordinates: format each once
 
     def num(x: float) -> str:
+        if x == 0.0:                           # -0.0 is the same key as 0.0 but written "-0"
+            return _num(x)
         text = numbers.get(x)
         if text is None:
             text = numbers[x] = _num(x)

@@ -29,7 +29,7 @@ TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=u
 router = APIRouter(include_in_schema=False)
 
 
-@lru_cache(maxsize=8)
+@lru_cache(maxsize=32)       # the page's files, plotly.js and their versions: each gzipped once
 def _packed(path: Path, mtime_ns: int) -> tuple[bytes, bytes, str]:
     """(raw, gzipped, ETag) of one file, made once per version of it."""
     raw = path.read_bytes()

@@ -33,14 +33,14 @@ async function update() {
   state.shown = { generation, design };
   showCommand(design);
   writeUrl(replace);
-  if (state.strokeInUse) loadMotion(generation, design, strokeModel());    // a control in use: its motion too
-  else renderStroke();
   // The pattern is asked for and drawn first, the rest once it is: the server's jobs share one interpreter,
   // and the plots would hold up the pattern's drawing in this one.
   // a refusal reaches the status line (the first by STATUS_ORDER); its panel keeps its last picture, greyed
   const patternDrawn = panel("pattern-panel", generation, "pattern", design,
     () => apiJson("/api/pattern", { ...design, formats: ["svg"], profile: "laser", inline: true }, designSignal()),
     (reply) => showPatterns(reply.files));
+  if (state.strokeInUse) loadMotion(generation, design, strokeModel(), patternDrawn);   // in use: its motion too
+  else renderStroke();
   const after = (ask) => () => patternDrawn.then(() => {
     if (generation !== state.generation) throw new Error("a newer design is on show");  // never sent
     return ask();

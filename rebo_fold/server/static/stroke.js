@@ -116,7 +116,8 @@ function ensureMotion() {
 
 // Asks /api/motion for design number `generation`; an answer for an older design or another model is dropped
 // (kept for when that design comes back), a refusal goes to the status line.
-function loadMotion(generation, design, model) {
+// (`first`: a promise to wait for before asking, such as the new design's pattern being drawn)
+function loadMotion(generation, design, model, first = null) {
   const key = JSON.stringify([design, model]);
   const m = { generation, model, report: state.motions.get(key) || null, problem: null, loading: null };
   const control = $("#stroke-control");
@@ -132,6 +133,8 @@ function loadMotion(generation, design, model) {
     try {
       let reply = null, problem = null;
       try {
+        if (first) await first;
+        if (generation !== state.generation) return null;        // a newer design: never sent
         reply = await apiJson("/api/motion", { ...design, model }, designSignal());
       } catch (err) {
         problem = await located(problemFrom(err), generation, design);

@@ -232,7 +232,7 @@ def chain(strokes: Any, forces: Any, units: int, spread: float = STRENGTH_SPREAD
         path_f.append(f)
         collapsed += 1
         if not len(past):
-            nth = ("first", "second", "third")[k] if k < 3 else f"{k + 1}th"
+            nth = ("first", "second", "third")[k] if k < 3 else f"{k + 1}{_suffix(k + 1)}"
             ended = ("every unit gave way; the record ends where the unit's does" if k + 1 == units else
                      f"the {nth} unit to give way reached the end of its path before the next one gave way: "
                      "the record ends there")
@@ -247,6 +247,10 @@ def chain(strokes: Any, forces: Any, units: int, spread: float = STRENGTH_SPREAD
         rec_s, rec_f = np.append(rec_s[:i], s_cut), np.append(rec_f[:i], force_limit)
         stopped = f"force reached the test's {force_limit:g} N"
     return Chain(strokes=rec_s, forces=rec_f, units=units, spread=spread, collapsed=collapsed, stopped=stopped)
+
+
+def _suffix(n: int) -> str:
+    return "th" if 11 <= n % 100 <= 13 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
 
 
 def record(strokes: np.ndarray, forces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
