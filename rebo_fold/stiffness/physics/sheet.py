@@ -74,10 +74,7 @@ class Sheet:
 
     def __post_init__(self) -> None:
         for key, (lo, hi) in BOUNDS.items():
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise SpecError(f"sheet.{key}", f"must be a finite number, got {value!r}",
-                                f"{key} = {brief(min(max(1.0, lo), hi))}")
+            value = _finite(key, getattr(self, key), min(max(1.0, lo), hi))
             if not lo <= value <= hi:
                 raise SpecError(f"sheet.{key}", f"= {brief(value)} is outside [{brief(lo)}, {brief(hi)}] "
                                 "for a thin elastic sheet", f"{key} = {brief(min(max(value, lo), hi))}")
@@ -123,15 +120,9 @@ class Sheet:
         aliases = {"E": "E_MPa", "E_GPa": None, "t": "thickness", "poisson": "nu", "w_c": "crease_width",
                    "grammage_gsm": None, "end_compliance_mm_per_N": "end_compliance"}
         clean: dict[str, Any] = {"name": name}
-        def number(key: str) -> float:        # a value this method computes with (the rest: __post_init__)
-            value = data[key]
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise SpecError(f"sheet.{key}", f"must be a finite number, got {value!r}", f"{key} = 1")
-            return float(value)
-
         for key, value in data.items():
             if key == "E_GPa":
-                clean["E_MPa"] = number(key) * 1000.0
+                clean["E_MPa"] = _finite(key, value, 1.0) * 1000.0
                 continue
             if key == "grammage_gsm":
                 continue       # derived below from density if both are given
@@ -140,13 +131,21 @@ class Sheet:
                 raise SpecError(f"sheet.{key}", "unknown sheet key", "one of " + ", ".join(sorted(fields)))
             clean[target] = str(value) if target in ("name", "source") else value
         if "grammage_gsm" in data and "density" not in data and "thickness" in clean:
-            thickness = number("thickness" if "thickness" in data else "t")
+            key = "thickness" if "thickness" in data else "t"
+            thickness = _finite(key, data[key], 1.0)
             if thickness > 0:                  # else __post_init__ refuses the thickness
-                clean["density"] = number("grammage_gsm") / thickness
+                clean["density"] = _finite("grammage_gsm", data["grammage_gsm"], 1.0) / thickness
         missing = [k for k in ("E_MPa", "nu", "thickness", "crease_width") if k not in clean]
         if missing:
             raise SpecError(f"sheet.{missing[0]}", "is required", f"{missing[0]} = ...")
         return cls(**clean)
+
+
+def _finite(key: str, value: Any, example: float) -> float:
+    """``value`` as a float, or a SpecError naming ``sheet.key`` with ``example`` to try."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise SpecError(f"sheet.{key}", f"must be a finite number, got {value!r}", f"{key} = {brief(example)}")
+    return float(value)
 
 
 def _calibrated_paper_sheet() -> Sheet:
