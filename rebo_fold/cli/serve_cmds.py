@@ -92,12 +92,10 @@ def serve(
     os.environ[ENV] = ",".join(names)        # the worker processes build their app from these
     os.environ[CACHE_ENV] = repr(cache_mb)
 
-    if workers > 1:
-        from ..server.workers import can_fork
+    from ..server.workers import can_fork, hold_port, serve_workers, tcp_socket
 
-        if not can_fork():
-            raise UserError(f"--workers: = {workers} needs a system that can fork (Linux, macOS); try --workers 1")
-    from ..server.workers import hold_port, tcp_socket
+    if workers > 1 and not can_fork():
+        raise UserError(f"--workers: = {workers} needs a system that can fork (Linux, macOS); try --workers 1")
 
     # bind here, so a port in use is one clear line and --port 0 can print the port it got
     sock = tcp_socket(socket.AF_INET6 if ":" in host else socket.AF_INET)
@@ -116,8 +114,6 @@ def serve(
         webbrowser.open(url)
     code = 0
     if workers > 1:
-        from ..server.workers import serve_workers
-
         code = serve_workers(sock, workers, lambda listen: _serve_one(listen, grace))
     else:
         _serve_one(lambda: sock, grace)
