@@ -28,6 +28,7 @@ import time
 from pathlib import Path
 
 import httpx
+from timing import cpu_s
 
 ROOT = Path(__file__).resolve().parent.parent
 _spec = importlib.util.spec_from_file_location("web_designer", ROOT / "examples" / "web_designer.py")
@@ -63,11 +64,6 @@ def serve(root: Path) -> tuple[subprocess.Popen, str]:
         except httpx.TransportError:
             time.sleep(0.2)
     raise RuntimeError("server did not start")
-
-
-def cpu_s(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def physics_api_s(url: str, cone_angle: float) -> float:

@@ -28,6 +28,7 @@ import time
 from pathlib import Path
 
 import httpx
+from timing import cpu_s
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -141,11 +142,6 @@ def rss_mb(pid: int) -> float:
     """Resident memory of the server and its worker processes."""
     return sum(int(re.search(r"VmRSS:\s+(\d+)", Path(f"/proc/{p}/status").read_text()).group(1))  # type: ignore[union-attr]
                for p in server_pids(pid)) / 1024
-
-
-def cpu_s(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def percentile(values: list[float], q: float) -> float:
