@@ -2,6 +2,8 @@
 
     python examples/fit_worked_calibration.py                   # table on stdout, docs/data JSON
     python examples/fit_worked_calibration.py --yields 20 30    # the yield rotations tried (deg)
+    python examples/fit_worked_calibration.py --yields 15 20 25 30 40 --reuse docs/data/calibration_v2_worked.json
+                                                                # yields fitted before are not solved again
 
 The law is a fitted line, two numbers, so two constants are fitted and no
 more: the crease yield rotation (``Sheet.crease_yield_deg``, by a search over
@@ -15,7 +17,9 @@ rms residual wins.  The softening past yield stays 0.1: the law's two numbers
 cannot identify a third constant, and the docs say so.
 
 It writes the data file and the fitted sheet (``examples/sheets/synthetic-paper-worked-v2.toml``,
-for ``--sheet``).  Not fitted, and reported as predictions: the Hookean share of the travel, the
+for ``--sheet``) and the fit's uncertainty, packaged for the interval every K of that sheet carries
+(``rebo_fold/stiffness/physics/calibration_v2_worked_uncertainty.json``).  Not fitted, and reported as
+predictions: the Hookean share of the travel, the
 singles beside the pairs (25, 35, 45 deg: 320, 540, 725 N/m; the 700 N/m 35 deg single is of a second size,
 not modelled here), the
 juggler pair (1035 N/m), and the first loading against the second.
@@ -41,20 +45,28 @@ def main() -> None:
     ap.add_argument("--yields", type=float, nargs="+", default=[20.0, 30.0, 40.0], help="yield rotations (deg)")
     ap.add_argument("--json", type=Path, default=ROOT / "docs" / "data" / "calibration_v2_worked.json")
     ap.add_argument("--sheet", type=Path, default=ROOT / "examples" / "sheets" / "synthetic-paper-worked-v2.toml")
+    ap.add_argument("--reuse", type=Path, help="an earlier run's JSON: its fits at the same softening are kept")
+    ap.add_argument("--uncertainty", type=Path, default=ROOT / "rebo_fold" / "stiffness" / "physics"
+                    / "calibration_v2_worked_uncertainty.json")
     args = ap.parse_args()
 
     import numpy as np
 
     from rebo_fold.pattern.presets import preset
     from rebo_fold.stiffness.physics import protocol
-    from rebo_fold.stiffness.physics.calibration import BETAS, law, specimen
+    from rebo_fold.stiffness.physics.calibration import BETAS, law, specimen, worked_uncertainty
     from rebo_fold.stiffness.physics.model import PhysicsModel
 
     base = PhysicsModel().sheet
     target = np.array([law(b) for b in BETAS])
+    earlier = json.loads(args.reuse.read_text()) if args.reuse else {"fits": [], "softening": SOFTENING}
+    kept = {r["yield_deg"]: r for r in earlier["fits"] if earlier["softening"] == SOFTENING}
     fits = []
     t0 = time.perf_counter()
     for y in args.yields:
+        if y in kept:
+            fits.append(kept[y])
+            continue
         model = PhysicsModel(sheet=base.replace(crease_yield_deg=y, crease_softening=SOFTENING))
         tests = [protocol.virtual_test(specimen(b), model, cycle=2) for b in BETAS]
         k = np.array([t.fit.slope for t in tests])
@@ -88,6 +100,7 @@ def main() -> None:
                "units": "N/m, deg; residuals relative to the law; Hookean shares of the rest-to-solid travel"}
     atomic_write(args.json, json.dumps(summary, indent=1).encode())
     write_sheet(summary, args.sheet)
+    atomic_write(args.uncertainty, json.dumps(worked_uncertainty(summary), indent=1).encode())
     print("| beta (deg) | law K | fitted K (cycle 2) | residual | Hookean share | first loading |")
     print("| ---: | ---: | ---: | ---: | ---: | ---: |")
     for i, b in enumerate(BETAS):

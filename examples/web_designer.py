@@ -1,6 +1,8 @@
-"""Open the web designer in headless Chromium and save the screenshot that docs/web.md shows.
+"""Open the web designer in headless Chromium and save the screenshots that docs/web.md shows.
 
-    python examples/web_designer.py [OUT.png]       # default: docs/img/web-designer.png
+    python examples/web_designer.py [OUT.png [TEST.png]]
+        # default: docs/img/web-designer.png, and the paper's test run on a two-layer
+        # juggler outer spring in docs/img/web-paper-test.png (its stiffness panel)
 
 Needs Debian's ``chromium`` (``apt-get install chromium``) and Playwright's
 Python package; the browser tests (tests/test_web_browser.py) use the same
@@ -55,7 +57,22 @@ def screenshot(page: Any, path: str | Path) -> Path:
     return path
 
 
-def main(out: str = "docs/img/web-designer.png") -> None:
+def run_paper_test(page: Any, preset: str = "juggler-outer", layers: int = 2) -> Any:
+    """Solve the physics model for ``preset`` with ``layers`` layers, then run the paper's test on it;
+    the physics model's block (a Playwright locator)."""
+    page.select_option("#preset", preset)
+    wait_idle(page)
+    page.fill("#f-shared-n_layers", str(layers))
+    for button in ("[data-solve]", '[data-protocol="paper"]'):
+        page.wait_for_timeout(50)
+        wait_idle(page, timeout_ms=300_000)
+        page.locator(f'#stiffness [data-model="physics"] {button}').first.click()
+    page.wait_for_timeout(50)
+    wait_idle(page, timeout_ms=300_000)
+    return page.locator('#stiffness [data-model="physics"]')
+
+
+def main(out: str = "docs/img/web-designer.png", test_out: str = "docs/img/web-paper-test.png") -> None:
     from playwright.sync_api import sync_playwright
 
     from rebo_fold.server.background import serve_in_background
@@ -65,6 +82,10 @@ def main(out: str = "docs/img/web-designer.png") -> None:
         page = browser.new_page()
         open_designer(page, url)
         print(screenshot(page, out))
+        run_paper_test(page)
+        Path(test_out).parent.mkdir(parents=True, exist_ok=True)
+        page.locator("#stiffness-panel").screenshot(path=test_out)
+        print(test_out)
         browser.close()
 
 

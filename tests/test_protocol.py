@@ -155,6 +155,12 @@ def test_the_cli_runs_the_test_and_reports_its_fit(paper_test):
     assert 0.6 * k < t["stiffness_N_per_m"] <= 1.001 * k
     assert 0 < t["hookean_fraction_of_travel"] < 1 and f.max() <= 40.0 + 1e-9
     assert t["chain"]["parts"]["single"]["units"] == 2 and t["stopped"]
+    # the fitted K carries its interval: the model's terms, the calibration of a loading
+    iv = t["interval"]
+    assert iv["stiffness_N_per_m"] == t["stiffness_N_per_m"] and iv["low_N_per_m"] < iv["stiffness_N_per_m"]
+    assert iv["relative_calibration"] == report["physics"]["interval"]["relative_calibration"]    # v1: the same
+    assert iv["relative_discretisation"] == pytest.approx(report["physics"]["interval"]["relative_discretisation"])
+    assert "not estimated" in iv["note"]
     rows = [line for line in (out / "t.csv").read_text().splitlines() if not line.startswith("#")]
     table = list(csv.DictReader(io.StringIO("\n".join(rows))))
     np.testing.assert_allclose([float(r["force_N"]) for r in table], f, atol=1e-6)
@@ -208,7 +214,7 @@ def test_the_api_reports_the_same_virtual_test(paper_test):
         assert reply.status_code == 200, reply.text
         t = reply.json()["report"]["protocol"]
         assert t["stiffness_N_per_m"] == pytest.approx(report["protocol"]["stiffness_N_per_m"], rel=1e-12)
-        assert t["curve"] == report["protocol"]["curve"]
+        assert t["curve"] == report["protocol"]["curve"] and t["interval"] == report["protocol"]["interval"]
         bad = client.post("/api/stiffness", json={"n_layers": 2, "model": "physics", "path_level": 2})
         assert bad.status_code in (400, 422) and "path_level" in bad.text
 

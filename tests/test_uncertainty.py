@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -55,6 +56,57 @@ def test_calibration_comes_with_the_crease_constants_it_was_fitted_for():
     other = sheet_preset("pet-film").replace(crease_factor=0.2)
     assert calibration_share(other, 30.0) is None
     assert interval(layer_stiffness(SPEC, other)).calibration is None
+
+
+def _summary(yields_rms: dict[float, list[float]]) -> dict:
+    """A v2-like fit summary: per yield, its relative residuals at two law points ... six."""
+    law = np.array([280.0, 360.0, 440.0, 520.0, 600.0, 680.0])
+    fits = [{"yield_deg": y, "residuals": r, "rms_residual": float(np.sqrt(np.mean(np.square(r)))),
+             "K_fitted_N_per_m": (law * (1 + np.array(r))).tolist()} for y, r in yields_rms.items()]
+    best = min(fits, key=lambda f: f["rms_residual"])
+    return {"version": "test", "softening": 0.1, "fits": fits, "betas_deg": [20, 25, 30, 35, 40, 45],
+            "chosen": {"yield_deg": best["yield_deg"], "E_MPa": 5000.0}, "script": "test"}
+
+
+def test_calibration_v2s_term_is_its_factor_and_a_profile_over_the_yields():
+    from rebo_fold.stiffness.physics.calibration import worked_uncertainty
+
+    best = [0.05, -0.05, 0.05, -0.05, 0.05, -0.05]
+    u = worked_uncertainty(_summary({10.0: [0.2] * 6, 20.0: best, 30.0: [0.05, -0.05, 0.05, -0.05, 0.05, 0.25]}))
+    s2 = 6 * 0.05 ** 2 / 4                                    # two constants fitted to six points
+    factor = np.sqrt(s2 / np.sum((1 + np.array(best)) ** 2))
+    assert u["relative_sigma_modulus_factor"] == pytest.approx(factor, rel=1e-12)
+    # at 45 deg only the 30 deg fit moved K: by 0.30/0.95, and it is sqrt(dchi^2) sigma away
+    dchi2 = (5 * 0.05 ** 2 + 0.25 ** 2 - 6 * 0.05 ** 2) / s2
+    moved_45 = (1.25 / 0.95 - 1) / np.sqrt(dchi2)
+    moved_20 = (1.2 / 1.05 - 1) / np.sqrt((6 * 0.2 ** 2 - 6 * 0.05 ** 2) / s2)    # the 10 deg fit, below
+    assert u["relative_sigma_yield_at_law_points"]["45"] == pytest.approx(moved_45, rel=1e-12)
+    assert u["relative_sigma_yield_at_law_points"]["20"] == pytest.approx(moved_20, rel=1e-12)
+    assert u["relative_sigma_at_law_points"]["45"] == pytest.approx(np.hypot(factor, moved_45), rel=1e-12)
+    assert not u["yield_at_search_edge"]
+    edge = worked_uncertainty(_summary({20.0: best, 30.0: [0.3] * 6}))
+    assert edge["yield_at_search_edge"] and edge["yields_searched_deg"] == [20.0, 30.0]
+
+
+def test_calibration_v2s_sheet_gets_v2s_term_and_a_changed_one_none():
+    from pathlib import Path
+
+    from rebo_fold.stiffness.physics.calibration import load_worked_uncertainty, worked_uncertainty
+    from rebo_fold.stiffness.physics.sheet import load_sheet
+
+    root = Path(__file__).resolve().parent.parent
+    packaged = load_worked_uncertainty()
+    assert packaged == json.loads(json.dumps(worked_uncertainty(json.loads(
+        (root / "docs" / "data" / "calibration_v2_worked.json").read_text()))))      # made from the data file
+    v2 = load_sheet(root / "examples" / "sheets" / "synthetic-paper-worked-v2.toml")
+    at = packaged["relative_sigma_at_law_points"]
+    assert calibration_share(v2, 45.0, loading=True) == at["45"]
+    assert calibration_share(v2, 32.5, loading=True) == pytest.approx((at["30"] + at["35"]) / 2)
+    assert calibration_share(v2, 45.0) == packaged["relative_sigma_modulus_factor"]    # the tangent: elastic
+    assert max(at.values()) < 0.5 * calibration_share(sheet_preset("synthetic-paper-8mil"), 45.0)
+    for changed in (v2.replace(crease_yield_deg=30.0), v2.replace(E_MPa=v2.E_MPa * 1.01),
+                    v2.replace(crease_softening=0.2)):
+        assert calibration_share(changed, 45.0, loading=True) is None
 
 
 def test_the_cli_and_json_carry_the_interval():

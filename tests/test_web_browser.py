@@ -11,6 +11,7 @@ import io
 import json
 import re
 import zipfile
+from dataclasses import replace
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -264,6 +265,34 @@ def test_a_slow_model_is_solved_when_asked_for_and_not_on_every_change(watched):
     designer.wait_idle(page)
     assert physics.locator("[data-solve]").count() == 1 and physics.locator("[data-stiffness]").count() == 0
     assert not any('"physics"' in b for b in bodies[asked:])
+    assert watched.console_errors() == []
+
+
+def test_the_paper_s_test_runs_on_the_physics_model_when_asked_for(watched):
+    """Beside the physics model's K, a button runs the paper's test (as --protocol paper): its fitted K, the
+    Hookean share and its interval are shown, and its record is drawn on the force-stroke plot."""
+    from rebo_fold import jobs
+    from rebo_fold.pattern.presets import preset
+    from rebo_fold.stiffness.physics.model import PhysicsModel
+
+    page = watched.page
+    page.select_option("#preset", "juggler-outer")
+    designer.wait_idle(page)
+    physics = page.locator('#stiffness [data-model="physics"]')
+    assert physics.locator('[data-protocol="paper"]').count() == 0      # not before the model is solved
+    designer.run_paper_test(page, "juggler-outer", 2)                    # two 1-layer units: a test of seconds
+    test = physics.locator(".virtual-test")
+    # the server ran it in this process, so the reference reuses its unit path
+    expected = jobs.stiffness(replace(preset("juggler-outer"), n_layers=2), model=PhysicsModel(),
+                              protocol="paper").report["protocol"]
+    assert float(test.get_attribute("data-stiffness")) == pytest.approx(expected["stiffness_N_per_m"], rel=1e-9)
+    assert float(test.get_attribute("data-hookean")) == pytest.approx(expected["hookean_fraction_of_travel"])
+    assert float(test.locator(".interval").get_attribute("data-low")) == pytest.approx(
+        expected["interval"]["low_N_per_m"])
+    assert "record ends at" in test.inner_text() and physics.locator("[data-protocol]").count() == 0
+    names = page.evaluate("() => document.getElementById('curve').data.map((t) => t.name)")
+    assert "the paper's test: its record" in names, names
+    assert "The paper's test on" in page.inner_text("#curve-summary")
     assert watched.console_errors() == []
 
 

@@ -165,6 +165,11 @@ def test_calibration_v2_reproduces_its_45_degree_law_point():
     test = protocol.virtual_test(specimen(45.0), PhysicsModel(sheet=sheet), cycle=2)
     assert test.fit.slope == pytest.approx(fit["K_fitted_N_per_m"][-1], rel=0.01)
     assert abs(test.fit.slope / float(law(45.0)) - 1.0) < 0.10
+    # its interval carries v2's own calibration term (the loading's), not v1's 11 %
+    from rebo_fold.stiffness.physics.calibration import load_worked_uncertainty
+
+    assert test.interval.calibration == load_worked_uncertainty()["relative_sigma_at_law_points"]["45"]
+    assert test.interval.contains(float(law(45.0)))
 
 
 def test_the_folded_state_tangent_is_of_creases_not_yet_worked():

@@ -115,6 +115,7 @@ def _protocol_rows(t: dict) -> list[tuple[str, str]]:
                              f"{chain['level']} ({units}), {t['seconds']:.1f} s"),
             ("  K (linear fit)", f"{t['stiffness_N_per_m']:.1f} N/m over the Hookean region, R^2 "
                                  f"{t['r_squared']:.4f}"),
+            ("  interval", _interval_text(t["interval"])),
             ("  Hookean region", f"{t['hookean_end_stroke_mm']:.2f} mm, {t['hookean_fraction_of_travel']:.0%} of "
                                  f"the {t['travel_mm']:.1f} mm travel"),
             ("  tangent at rest", f"{t['tangent_at_rest_N_per_m']:.1f} N/m ({whose}; the chain on the path's "
@@ -147,16 +148,17 @@ def _worked_rows(parts: dict, cycle: int) -> list[tuple[str, str]]:
             ] if yields else []
 
 
-def _physics_rows(report: dict) -> list[tuple[str, str]]:
-    """Discretisation, convergence, energy split, rig and sheet of each layer (the physics model's facts)."""
-    facts = report["physics"]
-    iv = facts["interval"]
+def _interval_text(iv: dict) -> str:
     terms = ", ".join(f"{name} " + ("not estimated" if iv[f"relative_{name}"] is None else
                                     f"{iv[f'relative_{name}']:.1%}") for name in ("discretisation", "calibration",
                                                                                "model"))
-    rows = [("interval", f"{iv['low_N_per_m']:.0f}-{iv['high_N_per_m']:.0f} N/m (+-{iv['relative_total']:.0%}, "
-                         f"1 sigma: {terms})"),
-            ("calibration", facts["calibration"]["applies"])]
+    return f"{iv['low_N_per_m']:.0f}-{iv['high_N_per_m']:.0f} N/m (+-{iv['relative_total']:.0%}, 1 sigma: {terms})"
+
+
+def _physics_rows(report: dict) -> list[tuple[str, str]]:
+    """Discretisation, convergence, energy split, rig and sheet of each layer (the physics model's facts)."""
+    facts = report["physics"]
+    rows = [("interval", _interval_text(facts["interval"])), ("calibration", facts["calibration"]["applies"])]
     for part, d in facts["layers"].items():
         pre = "" if part == "single" else f"{part} "
         disc, conv, split = d["discretisation"], d["convergence"], d["energy_split"]

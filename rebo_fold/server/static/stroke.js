@@ -213,7 +213,7 @@ function tick(now) {
 }
 
 function showStiffness(answers) {
-  const blocks = answers.map(({ model, reply, problem }) => {
+  const blocks = answers.map(({ model, reply, problem, testProblem }) => {
     if (!reply && !problem) {               // a model of seconds: solved when asked for, not on every change
       return `<div class="model" data-model="${model.key}"><b>${model.name}</b>
         <div><button type="button" data-solve="${model.key}">Solve with this model</button>
@@ -228,14 +228,12 @@ function showStiffness(answers) {
     const per = layers.length > 1 ? `<div>${layers.map(([n, k]) => `${n} ${fmt(k, 1)} N/m`).join(" + ")}</div>` : "";
     const flags = p.flags.map((f) => `<div class="flag">flag: ${f}</div>`).join("");
     const iv = reply.report.physics && reply.report.physics.interval;     // the physics model's K carries one
-    const interval = iv ? `<div class="interval" data-low="${iv.low_N_per_m}" data-high="${iv.high_N_per_m}">
-      interval ${fmt(iv.low_N_per_m, 0)}–${fmt(iv.high_N_per_m, 0)} N/m (±${fmt(100 * iv.relative_total, 0)} %,
-      1 sigma: discretisation, calibration and model error)</div>` : "";
     return `<div class="model" data-model="${model.key}"><b>${model.name}</b>
       <div><span class="k" data-stiffness="${p.stiffness_N_per_m}">${fmt(p.stiffness_N_per_m, 1)} N/m</span>
-      ${p.in_domain ? "in domain" : `flagged (${p.flags.length})`}</div>${interval}${per}
+      ${p.in_domain ? "in domain" : `flagged (${p.flags.length})`}</div>${iv ? intervalLine(iv) : ""}${per}
       <div>usable stroke ${fmt(c.usable_stroke_mm, 1)} mm · ${fmt(c.force_at_usable_stroke_N, 1)} N · stored
-      ${fmt(c.stored_energy_J, 3)} J · buckling margin ${fmt(p.buckling_margin_deg, 1)}°</div>${flags}</div>`;
+      ${fmt(c.stored_energy_J, 3)} J · buckling margin ${fmt(p.buckling_margin_deg, 1)}°</div>${flags}
+      ${model.kind === "physics" ? virtualTest(model, reply.report.protocol, testProblem) : ""}</div>`;
   });
   $("#stiffness").innerHTML = blocks.join("");
   document.querySelectorAll("#stiffness [data-solve]").forEach((b) => b.addEventListener("click", () => solve(b)));
@@ -249,6 +247,12 @@ function showStiffness(answers) {
     type: "scatter", mode: "lines", name: model.name,
     x: reply.curve_samples.stroke_mm, y: reply.curve_samples.force_N,
   }));
+  const tests = good.filter((a) => a.reply.report.protocol);          // the virtual test's record, as recorded
+  for (const { reply } of tests) {
+    const t = reply.report.protocol;
+    traces.push({ type: "scatter", mode: "lines", name: "the paper's test: its record", line: { dash: "dash" },
+                  x: t.curve.stroke_mm, y: t.curve.force_N });
+  }
   // the stack goes solid at the end of the stroke (tens of kN): scale to the Hookean part instead
   const usable = good.map((a) => a.reply.report.curve);
   const top = 2.5 * Math.max(...usable.map((c) => c.force_at_usable_stroke_N));
@@ -258,7 +262,11 @@ function showStiffness(answers) {
     const p = reply.report.prediction, c = reply.report.curve;
     return `${model.name}, stiffness ${fmt(p.stiffness_N_per_m, 1)} N/m, usable stroke ${fmt(c.usable_stroke_mm, 1)} mm ` +
       `at ${fmt(c.force_at_usable_stroke_N, 1)} N, solid at ${fmt(c.solid_stroke_mm, 1)} mm`;
-  }).join("; ") + ".";
+  }).join("; ") + "." + tests.map(({ model, reply }) => {
+    const t = reply.report.protocol;
+    return ` The paper's test on ${model.name}: ${fmt(t.stiffness_N_per_m, 1)} N/m, linear over ` +
+      `${fmt(100 * t.hookean_fraction_of_travel, 0)} % of the travel; its record ends at ${fmt(t.reached_stroke_mm, 1)} mm.`;
+  }).join("");
   Plotly.react("curve", traces, {
     margin: { l: 55, r: 10, t: 10, b: 45 }, xaxis: { title: { text: "stroke (mm)" }, automargin: true },
     yaxis: { title: { text: "force (N)" }, range: [0, top], automargin: true }, legend: { x: 0, y: 1 }, shapes,
@@ -270,8 +278,31 @@ function showStiffness(answers) {
 
 // ------------------------------------------------------------------ stiffness models
 
-function stiffnessOf(design, model) {
-  return apiJson("/api/stiffness", { ...design, model: model.key }, designSignal())
+function intervalLine(iv) {
+  return `<div class="interval" data-low="${iv.low_N_per_m}" data-high="${iv.high_N_per_m}">
+    interval ${fmt(iv.low_N_per_m, 0)}–${fmt(iv.high_N_per_m, 0)} N/m (±${fmt(100 * iv.relative_total, 0)} %,
+    1 sigma: discretisation, calibration and model error)</div>`;
+}
+
+// The physics model's virtual test (the paper's compression, as `rebo stiffness --protocol paper`): a button
+// until it is run, then its fitted K, the Hookean region and where the record ends
+function virtualTest(model, t, problem) {
+  if (!t) {
+    const why = problem ? `<div class="refused">${esc(problem.kind === "refused" ? inWords(problem)
+                                                    : headline(null, { ...problem, what: "the paper's test" }))}</div>` : "";
+    return `${why}<div><button type="button" data-solve="${model.key}" data-protocol="paper">Run the paper's test</button>
+      <span class="note">its compression to solid or 40 N, done virtually; K is the slope of the linear part (tens of
+      seconds)</span></div>`;
+  }
+  return `<div class="virtual-test" data-stiffness="${t.stiffness_N_per_m}" data-hookean="${t.hookean_fraction_of_travel}">
+    <div>the paper's test: <span class="k">${fmt(t.stiffness_N_per_m, 1)} N/m</span>, the slope of its linear part:
+      ${fmt(t.hookean_end_stroke_mm, 2)} mm, ${fmt(100 * t.hookean_fraction_of_travel, 0)} % of the
+      ${fmt(t.travel_mm, 1)} mm travel (R² ${fmt(t.r_squared, 4)})</div>${t.interval ? intervalLine(t.interval) : ""}
+    <div class="note">record ends at ${fmt(t.reached_stroke_mm, 1)} mm: ${esc(t.stopped)}</div></div>`;
+}
+
+function stiffnessOf(design, model, extra = {}) {
+  return apiJson("/api/stiffness", { ...design, model: model.key, ...extra }, designSignal())
     .then((reply) => ({ model, reply }), (err) => ({ model, problem: problemFrom(err) }));
 }
 
@@ -281,8 +312,11 @@ async function solve(button) {
   if (!shown || shown.generation !== generation) return;      // the stiffness on show is an older design's
   const model = state.models.find((m) => m.key === button.dataset.solve);
   button.disabled = true;
-  await panel("stiffness-panel", generation, null, shown.design, () => stiffnessOf(shown.design, model), (answer) => {
-    shown.answers = shown.answers.map((a) => (a.model.key === model.key ? answer : a));
+  const extra = button.dataset.protocol ? { protocol: button.dataset.protocol } : {};
+  await panel("stiffness-panel", generation, null, shown.design, () => stiffnessOf(shown.design, model, extra), (answer) => {
+    // a test that fails keeps the model's K on show and says why beside its button
+    const keep = (a) => (answer.problem && extra.protocol && a.reply ? { ...a, testProblem: answer.problem } : answer);
+    shown.answers = shown.answers.map((a) => (a.model.key === model.key ? keep(a) : a));
     return showStiffness(shown.answers);
   });
 }

@@ -204,3 +204,77 @@ def load_fit() -> PhysicsFit:
     """The packaged fit (``calibration_v1.json``)."""
     text = resources.files(__package__).joinpath(FILE).read_text()
     return PhysicsFit.from_dict(json.loads(text))
+
+
+# --------------------------------------------------------------------------- v2: worked creases
+
+WORKED_UNCERTAINTY_FILE = "calibration_v2_worked_uncertainty.json"
+
+
+def worked_uncertainty(summary: dict[str, Any]) -> dict[str, Any]:
+    """The relative 1 sigma of K at each law point that calibration v2's fit carries (``summary``: what
+    ``examples/fit_worked_calibration.py`` writes).  Two constants were fitted to six points, so the
+    residual variance has n - 2 degrees of freedom.  The modulus factor f: K is proportional to it, and the
+    residual r_i = f k_i / L_i - 1 has d r_i / d log f = 1 + r_i, so var(log f) = s^2 / sum (1 + r_i)^2.
+    The yield rotation was searched on a grid, so its term is a profile: a neighbouring yield whose best
+    fit is worse by dchi^2 = (SSR_y - SSR_best) / s^2 moves K at point i by d_i (f refitted there); on a
+    locally quadratic profile its 1 sigma is |d_i| / sqrt(dchi^2), the larger of the two neighbours' (a
+    neighbour within 1 sigma counts its whole move: a lower bound, the grid is too coarse to say more).
+    The two terms add in quadrature (conservative: the profile already refits f)."""
+    fits = sorted(summary["fits"], key=lambda r: r["yield_deg"])
+    best = min(fits, key=lambda r: r["rms_residual"])
+    res = np.asarray(best["residuals"], dtype=float)
+    n = len(res)
+    s2 = float(res @ res) / (n - 2)
+    factor = math.sqrt(s2 / float(np.sum((1.0 + res) ** 2)))
+    at = fits.index(best)
+    neighbours = [fits[j] for j in (at - 1, at + 1) if 0 <= j < len(fits)]
+    k_best = np.asarray(best["K_fitted_N_per_m"], dtype=float)
+    yield_term = np.zeros(n)
+    for other in neighbours:
+        r = np.asarray(other["residuals"], dtype=float)
+        dchi2 = (float(r @ r) - float(res @ res)) / s2
+        moved = np.abs(np.asarray(other["K_fitted_N_per_m"], dtype=float) / k_best - 1.0)
+        yield_term = np.maximum(yield_term, moved / math.sqrt(max(dchi2, 1.0)))
+    rel = np.sqrt(factor ** 2 + yield_term ** 2)
+    chosen = summary["chosen"]
+    return {"version": summary["version"],
+            "applies_to": {"E_MPa": chosen["E_MPa"], "crease_yield_deg": chosen["yield_deg"],
+                           "crease_softening": summary["softening"]},
+            "residual_sigma": math.sqrt(s2), "relative_sigma_modulus_factor": factor,
+            "relative_sigma_yield_at_law_points": {f"{b:g}": float(y) for b, y in zip(summary["betas_deg"],
+                                                                                      yield_term)},
+            "relative_sigma_at_law_points": {f"{b:g}": float(r) for b, r in zip(summary["betas_deg"], rel)},
+            "relative_sigma": float(rel.max()),
+            "yields_searched_deg": [r["yield_deg"] for r in fits],
+            "yield_at_search_edge": len(neighbours) < 2,
+            "method": "modulus factor: var(log f) = s^2 / sum (1 + r_i)^2, s^2 from the residuals with n - 2 "
+                      "degrees of freedom; yield: profile over the searched yields, |d K_i| / sqrt(dchi^2) of the "
+                      "worse neighbour fits; in quadrature",
+            "script": summary["script"]}
+
+
+@lru_cache(maxsize=1)
+def load_worked_uncertainty() -> dict[str, Any] | None:
+    """Calibration v2's uncertainty (``calibration_v2_worked_uncertainty.json``), None if not packaged."""
+    path = resources.files(__package__).joinpath(WORKED_UNCERTAINTY_FILE)
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def has_v1_creases(sheet: Sheet) -> bool:
+    """The crease description calibration v1 fitted: its crease factor, its crease width per thickness."""
+    paper = load_fit().sheet
+    return (abs(sheet.crease_factor - paper.crease_factor) < 1e-12
+            and abs(sheet.crease_width / sheet.thickness - paper.crease_width / paper.thickness) < 1e-9)
+
+
+def is_worked_v2(sheet: Sheet) -> bool:
+    """True for calibration v2's worked sheet: v1's creases with v2's yield, softening and fitted modulus
+    (the sheet file rounds E to 6 digits)."""
+    v2 = load_worked_uncertainty()
+    if not v2 or sheet.crease_yield_deg <= 0 or not has_v1_creases(sheet):
+        return False
+    fitted = v2["applies_to"]
+    return (sheet.crease_yield_deg == fitted["crease_yield_deg"]
+            and sheet.crease_softening == fitted["crease_softening"]
+            and abs(sheet.E_MPa / fitted["E_MPa"] - 1.0) < 1e-5)

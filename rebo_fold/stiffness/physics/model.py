@@ -275,17 +275,17 @@ class PhysicsModel:
 
     def calibration_text(self) -> str:
         """Which calibration the sheet's crease constants come from (every output names it)."""
-        from .calibration import load_fit
+        from .calibration import has_v1_creases, is_worked_v2, load_fit
 
         fit = load_fit()
         paper = fit.sheet
+        if is_worked_v2(self.sheet):
+            return f"calibration v2-worked (creases yield past {self.sheet.crease_yield_deg:g} deg)"
         worked = (f"; creases yield past {self.sheet.crease_yield_deg:g} deg" if self.sheet.crease_yield_deg > 0
                   else "")
         if self.sheet.key() == paper.key():
             return f"calibration v{fit.version}{worked}"
-        per_t = paper.crease_width / paper.thickness
-        if (abs(self.sheet.crease_factor - paper.crease_factor) < 1e-12
-                and abs(self.sheet.crease_width / self.sheet.thickness - per_t) < 1e-9):
+        if has_v1_creases(self.sheet):
             return f"crease constants of calibration v{fit.version}{worked}"
         return f"user crease constants, uncalibrated{worked}"
 

@@ -294,12 +294,17 @@ class VirtualTest:
     parts: dict[str, Any] = field(default_factory=dict)     # per layer: its unit path and chain
     seconds: float = 0.0
     cycle: int = 1                       # the loading recorded (1: the first, of creases as folded)
+    interval: Any = None                 # the K's interval (uncertainty.record_interval)
 
     def to_dict(self) -> dict[str, Any]:
+        from .uncertainty import RECORD_NOTE
+
+        interval = None if self.interval is None else {**self.interval.to_dict(), "note": RECORD_NOTE}
         return {"protocol": "paper", "force_limit_N": FORCE_LIMIT_N, **self.fit.to_dict(),
                 "tangent_at_rest_N_per_m": self.model_stiffness, "unscaled_chain_tangent_N_per_m": self.raw_tangent,
                 "travel_mm": self.fit.travel, "reached_stroke_mm": float(self.strokes[-1]),
                 "stopped": self.stopped, "mount_stiffness_N_per_m": self.mount_stiffness, "cycle": self.cycle,
+                "interval": interval,
                 "chain": {"unit_layers": self.unit_layers, "strength_spread": self.spread, "level": self.level,
                           "parts": self.parts},
                 "curve": {"stroke_mm": self.strokes.tolist(), "force_N": self.forces.tolist()},
@@ -350,6 +355,7 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     import time
 
     from .model import PhysicsModel, sheet_for
+    from .uncertainty import record_interval
     from .worked import refuse_relaxed
 
     if mount_stiffness is not None and not (isinstance(mount_stiffness, (int, float)) and mount_stiffness > 0
@@ -362,7 +368,7 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     model = model or PhysicsModel()
     parts = design.parts() if hasattr(design, "parts") else {"single": design}
     total = travel(design)
-    layers, facts = [], {}
+    layers, facts, results = [], {}, []
     raw_tangent = model_k = 0.0
     for name, spec in parts.items():
         unit = unit_spec(spec, unit_layers)
@@ -377,6 +383,7 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
         series = float(np.sum(1.0 / strengths(units, spread)))
         tangent = path.initial_stiffness / series
         result = model.solve(spec)
+        results.append(result)
         k_model = result.stiffness
         # the scale ties the stress-free chain to the converged K; a relaxed rest state keeps its own stiffening
         designed = path.designed_stiffness or path.initial_stiffness
@@ -412,7 +419,7 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     return VirtualTest(fit=fit, strokes=strokes, forces=forces, raw_tangent=raw_tangent,
                        model_stiffness=model_k, level=level, unit_layers=unit_layers, spread=spread,
                        stopped=stopped, mount_stiffness=mount_stiffness, parts=facts, cycle=cycle,
-                       seconds=time.perf_counter() - t0)
+                       interval=record_interval(fit.slope, results), seconds=time.perf_counter() - t0)
 
 
 def with_mount(strokes: np.ndarray, forces: np.ndarray, mount_stiffness: float) -> np.ndarray:

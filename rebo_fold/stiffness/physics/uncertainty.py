@@ -5,12 +5,14 @@
   one level L >= 2 also solves level L - 1 for it (cached).  Conservative: the
   correction is larger than the distance to the limit it corrects (8 % at 45
   deg for the 14 % correction there, docs/physics.md).
-* **calibration**: the spread of K that the fitted crease constants' covariance
-  gives at the law points (``calibration.uncertainty``, packaged with the fit:
-  11 % at 45 deg to 37 % at 20 deg, since the model misses the law by that
-  much), interpolated in the cone angle, for the packaged sheet and sheets
-  that carry its crease constants; a lab's own sheet (``rebo calibrate``) has
-  its own standard errors and none is assumed here.
+* **calibration**: the spread of K that the fitted constants' covariance
+  gives at the law points, interpolated in the cone angle.  Calibration v1
+  (``calibration.uncertainty``, packaged with the fit: 11 % at 45 deg to 37 %
+  at 20 deg, since the model misses the law by that much) for the packaged
+  sheet and sheets that carry its crease constants; calibration v2's worked
+  sheet (``calibration.worked_uncertainty``: 3-5 %, its modulus factor and
+  a profile over the searched yields) for that sheet.  A lab's own sheet
+  (``rebo calibrate``) has its own standard errors and none is assumed here.
 * **model**: what a fit's covariance cannot see, sized from the measured
   specimen scatter: the paper's two 35 deg single springs, 540 and 700 N/m,
   are 13 % either side of their mean (``MODEL_SCATTER``).
@@ -22,7 +24,7 @@ N/m and shares of K.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 MODEL_SCATTER = 0.13
@@ -82,28 +84,51 @@ def discretisation_share(result: Any) -> float | None:
     return abs(k - lv.stiffness) / lv.stiffness
 
 
-def calibration_share(sheet: Any, cone_angle: float) -> float | None:
+def calibration_share(sheet: Any, cone_angle: float, loading: bool = False) -> float | None:
     """The packaged calibration's relative 1 sigma at ``cone_angle`` (deg, interpolated between the law
-    points, the end values beyond them) for a sheet with its crease constants, else None."""
+    points, the end values beyond them), else None.  Elastic creases with calibration v1's constants: v1's.
+    Calibration v2's worked sheet (its yield, softening and fitted modulus): v2's, whole for a virtual
+    test's K (``loading``: the yield shapes the record), its modulus factor's alone for the tangent at rest
+    (elastic there, whatever the yield)."""
+    from .calibration import has_v1_creases, is_worked_v2, load_uncertainty, load_worked_uncertainty
+
+    if not has_v1_creases(sheet):
+        return None
+    if sheet.crease_yield_deg <= 0:
+        found = load_uncertainty()
+        return _at(found["relative_sigma_at_law_points"], cone_angle) if found else None
+    v2 = load_worked_uncertainty()
+    if v2 is None or not is_worked_v2(sheet):
+        return None
+    return _at(v2["relative_sigma_at_law_points"], cone_angle) if loading else v2["relative_sigma_modulus_factor"]
+
+
+def _at(table: dict[str, float], cone_angle: float) -> float:
     import numpy as np
 
-    from .calibration import load_fit, load_uncertainty
-
-    paper = load_fit().sheet
-    same_creases = (abs(sheet.crease_factor - paper.crease_factor) < 1e-12
-                    and abs(sheet.crease_width / sheet.thickness - paper.crease_width / paper.thickness) < 1e-9)
-    found = load_uncertainty()
-    if not (same_creases and found):
-        return None
-    at = found["relative_sigma_at_law_points"]
-    betas = sorted(at, key=float)
-    return float(np.interp(cone_angle, [float(b) for b in betas], [at[b] for b in betas]))
+    betas = sorted(table, key=float)
+    return float(np.interp(cone_angle, [float(b) for b in betas], [table[b] for b in betas]))
 
 
 def interval(result: Any) -> KInterval:
     """The interval of one layer's K (a ``PhysicsResult``)."""
     return KInterval(stiffness=result.stiffness, discretisation=discretisation_share(result),
                      calibration=calibration_share(result.sheet, result.spec.cone_angle), model=MODEL_SCATTER)
+
+
+def record_interval(stiffness: float, results: list[Any]) -> KInterval:
+    """The interval of a virtual test's K (N/m): each layer's record is scaled to its converged K
+    (``results``, ``PhysicsResult``s), so their discretisation carries over; the calibration is that of a
+    loading (``calibration_share(..., loading=True)``).  The path level's error in the record's shape is
+    not in it (``RECORD_NOTE``)."""
+    layers = [KInterval(stiffness=r.stiffness, discretisation=discretisation_share(r),
+                        calibration=calibration_share(r.sheet, r.spec.cone_angle, loading=True), model=MODEL_SCATTER)
+              for r in results]
+    return replace(combined(layers), stiffness=stiffness)
+
+
+RECORD_NOTE = ("discretisation: that of the converged K each layer's record is scaled to; the unit path's "
+               "mesh level shapes the record and its error there is not estimated")
 
 
 def combined(intervals: list[KInterval]) -> KInterval:
@@ -121,4 +146,5 @@ def combined(intervals: list[KInterval]) -> KInterval:
                      model=MODEL_SCATTER)
 
 
-__all__ = ["MODEL_SCATTER", "KInterval", "calibration_share", "combined", "discretisation_share", "interval"]
+__all__ = ["MODEL_SCATTER", "RECORD_NOTE", "KInterval", "calibration_share", "combined", "discretisation_share",
+           "interval", "record_interval"]
