@@ -84,6 +84,59 @@ def test_one_geometry_cannot_identify_the_ends(lab, tmp_path):
     assert len(lines) == 1 and "cannot tell the sheet's modulus from the ends" in lines[0] and "layers" in lines[0]
 
 
+TRUE_YIELD = 20.0             # deg: the "lab's" creases yield past 20 deg (calibration v2's value)
+
+
+@pytest.fixture(scope="module")
+def worked_lab(tmp_path_factory):
+    """Three specimens recorded on their second loading (after one cycle to solid) of a sheet whose creases
+    yield past 20 deg, 30 % stiffer than the base: 45 deg at 2 and 4 layers (one unit path) and 30 deg."""
+    folder = tmp_path_factory.mktemp("worked-lab")
+    base = PhysicsModel().sheet.replace(crease_yield_deg=TRUE_YIELD)
+    for i, (beta, n) in enumerate(((45.0, 2), (45.0, 4), (30.0, 2))):
+        spec = ReboSpec(n_layers=n, cone_angle=beta, tuck=6.0)
+        x, f = synthetic_record(spec, TRUE_FACTOR, 0.0, seed=10 + i, base=base, cycle=2)
+        (folder / f"b{beta:g}n{n}.toml").write_text(spec_toml(spec))
+        (folder / f"b{beta:g}n{n}.csv").write_text("stroke_mm,force_N\n" + "".join(f"{a:.5f},{b:.5f}\n"
+                                                                                  for a, b in zip(x, f)))
+    return folder
+
+
+def test_calibrate_finds_the_crease_yield_from_two_cone_angles(worked_lab, tmp_path):
+    files = sorted(str(p) for p in worked_lab.glob("*.csv"))
+    out = tmp_path / "worked.toml"
+    res = runner.invoke(app, ["calibrate", *files, "--fit", "modulus,yield", "--cycle", "2", "--yields",
+                              "10,20,30", "--out", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    cal = json.loads(res.stdout)["calibration"]
+    assert cal["fitted"] == ["modulus", "yield"] and cal["cycle"] == 2
+    assert cal["crease_yield_deg"] == TRUE_YIELD and cal["modulus_factor"] == pytest.approx(TRUE_FACTOR, rel=0.03)
+    rms = {g["yield_deg"]: g["rms_relative_residual"] for g in cal["yield_profile"]}
+    assert min(rms, key=rms.get) == TRUE_YIELD and rms[10.0] > 2 * rms[20.0] and rms[30.0] > 2 * rms[20.0]
+    assert 0 < cal["crease_yield_deg_se"] < 10 and cal["rms_relative_residual"] < 0.02
+    assert not any("edge of the grid" in n for n in cal["notes"])
+    sheet = load_sheet(out)                                  # the file --sheet takes, with its yield
+    assert sheet.crease_yield_deg == TRUE_YIELD and sheet.E_MPa == pytest.approx(cal["E_MPa"])
+    assert "# crease yield 20 deg" in out.read_text()
+    text = runner.invoke(app, ["calibrate", *files, "--fit", "modulus,yield", "--cycle", "2", "--yields",
+                               "10,20"]).stdout               # the grid's edge is said (cached paths: fast)
+    assert "creases yield past 20 deg" in text and "(loading 2; rms at 10 deg" in text
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--fit", "modulus,yield"], "second cone angle"),                    # one cone angle: refused at once
+    (["--yields", "10,20"], "--yields"),                                   # a grid without a fitted yield
+    (["--fit", "modulus,yield", "--yields", "20"], "--yields"),
+    (["--fit", "modulus,yield", "--yields", "10,soft"], "--yields"),
+    (["--fit", "modulus,yield", "--cycle", "0"], "--cycle"),
+])
+def test_a_yield_the_data_cannot_carry_is_refused(lab, extra, words):
+    res = runner.invoke(app, ["calibrate", str(lab / "n1.csv"), str(lab / "n2.csv"), str(lab / "n4.csv"), *extra])
+    assert res.exit_code == 2, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], res.stderr
+
+
 def test_the_fit_and_its_refusals_on_their_own():
     kb = np.array([1000.0, 500.0, 250.0])
     km = 1 / (1 / (1.2 * kb) + 0.5e-3)

@@ -20,7 +20,13 @@ def calibrate(
     sheet: Annotated[Optional[str], typer.Option(
         "--sheet", help="Base sheet the virtual tests run on: a preset or a .toml file "
                         "[synthetic-paper-8mil].")] = None,
-    fit: Annotated[str, typer.Option("--fit", help="Constants to fit: modulus, or modulus,ends.")] = "modulus,ends",
+    fit: Annotated[str, typer.Option("--fit", help="Constants to fit: modulus, with ends and/or yield (the "
+                                                   "creases' yield rotation; needs two cone angles).")
+                   ] = "modulus,ends",
+    cycle: Annotated[int, typer.Option("--cycle", help="The loading the records are: 1 the first, of creases as "
+                                                       "folded; 2 after one cycle to solid [1].")] = 1,
+    yields: Annotated[Optional[str], typer.Option(
+        "--yields", help="With --fit ...,yield: the yield rotations searched, deg [10,20,30,40].")] = None,
     path_level: Annotated[int, typer.Option("--path-level", help="Mesh level of the virtual tests' paths [1].")] = 1,
     name: Annotated[Optional[str], typer.Option("--name", help="Name of the calibrated sheet.")] = None,
     out: Annotated[Optional[Path], typer.Option(
@@ -32,8 +38,9 @@ def calibrate(
                                                                 "calibrated, to FILE.png.", dir_okay=False)] = None,
     force: ForceOpt = False, as_json: JsonOpt = False, allow_large: AllowLargeOpt = False,
 ) -> None:
-    """Fit the physics model's sheet to your own compression tests (modulus, and the ends' compliance when
-    specimens of several layer counts identify it) and write the sheet file --sheet takes; --plan cuts a kit."""
+    """Fit the physics model's sheet to your own compression tests (modulus; the ends' compliance when
+    specimens of several layer counts identify it; the creases' yield when two cone angles do) and write the
+    sheet file --sheet takes; --plan cuts a kit."""
     from .. import jobs
     from ..errors import SpecError
     from ..outputs import check_file, write_file
@@ -53,7 +60,7 @@ def calibrate(
     if plot is not None:
         check_file(plot, force, (".png",), "--plot")
     result = jobs.calibrate(data or [], sheet=sheet, fit=fit, level=path_level, name=name, plot=plot is not None,
-                            progress=say)
+                            progress=say, cycle=cycle, yields=yields)
     warn(result)
     report = dict(result.report)
     if out is not None:
@@ -78,6 +85,11 @@ def calibrate(
         se_c = cal["end_compliance_se_mm_per_N"]
         typer.echo(f"ends        {cal['end_compliance_mm_per_N']:.4g} mm/N in series with each spring"
                    + (f" +- {se_c:.2g}" if se_c else ""))
+    if "yield" in cal["fitted"]:
+        se_y = cal["crease_yield_deg_se"]
+        grid = ", ".join(f"{g['yield_deg']:g} deg {g['rms_relative_residual']:.1%}" for g in cal["yield_profile"])
+        typer.echo(f"yield       creases yield past {cal['crease_yield_deg']:g} deg"
+                   + (f" +- {se_y:.2g}" if se_y else "") + f" (loading {cal['cycle']}; rms at {grid})")
     typer.echo(f"residuals   rms {cal['rms_relative_residual']:.1%}")
     for r in cal["tests"]:
         typer.echo(f"  {Path(r['file']).name}: {r['cone_angle_deg']:g} deg, {r['n_layers']} layers: measured "

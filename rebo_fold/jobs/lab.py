@@ -23,8 +23,22 @@ def _fit_list(text: str | Sequence[str]) -> tuple[str, ...]:
     return check_fit(tuple(s.strip() for s in (text.split(",") if isinstance(text, str) else text) if s.strip()))
 
 
+def _numbers(text: str | Sequence[float]) -> list[Any]:
+    """``--yields``' comma list (its numbers checked by the kernel, ``lab.check_yields``)."""
+    if not isinstance(text, str):
+        return list(text)
+    out: list[Any] = []
+    for word in (w.strip() for w in text.split(",") if w.strip()):
+        try:
+            out.append(float(word))
+        except ValueError:
+            out.append(word)
+    return out
+
+
 def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[str] = "modulus,ends",
-              level: int = 1, name: str | None = None, plot: bool = False, progress=None) -> JobResult[Any]:
+              level: int = 1, name: str | None = None, plot: bool = False, progress=None, cycle: int = 1,
+              yields: str | Sequence[float] | None = None) -> JobResult[Any]:
     """Fit the sheet's constants to force-stroke tests (``stiffness.physics.lab``); the calibrated sheet is
     the file of role ``sheet`` (TOML, what ``--sheet FILE`` takes), with ``plot`` 1/K against layers (role
     ``plot``)."""
@@ -37,7 +51,15 @@ def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[st
     fits = _fit_list(fit)
     level = whole(level, "path_level", 1, 6, example=1)
     tests = load_tests([(Path(p), spec_beside(Path(p))) for p in data])
-    cal = fit_sheet(tests, sheet, fit=fits, level=level, name=name or "lab-calibrated", progress=progress)
+    from ..stiffness.physics.lab import YIELDS, check_yields
+    from ..stiffness.physics.protocol import MAX_CYCLE
+
+    cycle = whole(cycle, "cycle", 1, MAX_CYCLE, example=2)
+    if yields is not None and "yield" not in fits:
+        raise SpecError("yields", "is the grid of a fitted crease yield", "fit = modulus,yield")
+    grid = check_yields(YIELDS if yields is None else _numbers(yields))
+    cal = fit_sheet(tests, sheet, fit=fits, level=level, name=name or "lab-calibrated", progress=progress,
+                    cycle=cycle, yields=grid)
     report = {"units": {**STIFFNESS_UNITS, "end_compliance": "mm/N", "E": "MPa"}, "calibration": cal.to_dict(),
               "formats": sorted({t.curve.format for t in tests})}
     out = OutputSet("calibrate")

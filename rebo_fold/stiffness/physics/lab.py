@@ -27,6 +27,14 @@ What is fitted (``calibrate``), at most two constants:
   scales with E, so the virtual test's K does: K = s K_b);
 * ``ends``: a compliance ``c`` (mm/N) in series with each spring, what the lab's
   ends and mounting add: 1/K = 1/(s K_b) + c.
+* ``yield``: the rotation past which the creases yield (``Sheet.crease_yield_deg``,
+  the worked-crease law of ``worked.py``), by a search over a grid (``YIELDS``,
+  ``--yields``): at each yield the tests' virtual tests are run on their loading
+  (``cycle``: 2 for records taken after one cycle to solid, as the paper's
+  repeating curves were) and the other constants fitted; the yield with the
+  smallest residual wins, and its standard error is a profile over its grid
+  neighbours.  The yield shows in how K changes with the cone angle, so it
+  needs specimens of two or more cone angles.
 
 Each candidate (s, c) is judged like the tests: the body's virtual-test
 record scaled by s in force, c F added to its stroke, stopped at 40 N and
@@ -36,7 +44,9 @@ It is identifiable only when the specimens' K_b differ enough
 (``MIN_SPREAD``): springs of several layer counts (c is the intercept of 1/K
 against the number of layers).  Otherwise it is refused with what to add.
 Intervals are the fit's standard errors (from its residuals, n - p degrees of
-freedom), so they need more tests than constants.
+freedom), so they need more tests than constants.  The softening past yield is
+the base sheet's and is not fitted: a handful of K cannot identify a fourth
+constant.
 """
 
 from __future__ import annotations
@@ -57,7 +67,8 @@ MAX_BYTES = 64 * 2 ** 20          # a test export of a few hundred thousand rows
 CONTACT_SHARE = 0.01              # contact: the force first above 1 % of its maximum
 RECORD_POINTS = 300               # stroke bins of the cleaned record
 MIN_SPREAD = 1.5                  # largest / smallest K_b needed to tell the modulus from the ends
-FITS = ("modulus", "ends")
+FITS = ("modulus", "ends", "yield")
+YIELDS = (10.0, 20.0, 30.0, 40.0)     # deg: the crease yield rotations searched (calibration v2 chose 20)
 LENGTH_UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4, "inch": 25.4, "um": 1e-3, "µm": 1e-3}
 FORCE_UNITS = {"n": 1.0, "kn": 1000.0, "mn": 1e-3, "lbf": 4.4482216152605, "kgf": 9.80665}
 STROKE_NAMES = ("extension", "displacement", "position", "stroke", "deflection")
@@ -217,12 +228,17 @@ class LabCalibration:
     rms_relative: float
     notes: tuple[str, ...] = ()
     level: int = 1
+    cycle: int = 1                # the loading the tests recorded
+    yield_deg_se: float | None = None
+    yield_profile: tuple[dict[str, Any], ...] = ()       # with "yield" fitted: each grid point's fit
 
     def to_dict(self) -> dict[str, Any]:
         return {"fitted": list(self.fitted), "modulus_factor": self.modulus_factor,
                 "modulus_factor_se": self.modulus_factor_se, "E_MPa": self.sheet.E_MPa,
                 "E_MPa_se": None if self.modulus_factor_se is None else self.modulus_factor_se * self.base.E_MPa,
                 "end_compliance_mm_per_N": self.end_compliance, "end_compliance_se_mm_per_N": self.end_compliance_se,
+                "crease_yield_deg": self.sheet.crease_yield_deg, "crease_yield_deg_se": self.yield_deg_se,
+                "yield_profile": list(self.yield_profile), "cycle": self.cycle,
                 "base_sheet": self.base.name, "path_level": self.level, "tests": list(self.rows),
                 "rms_relative_residual": self.rms_relative, "notes": list(self.notes),
                 "sheet": self.sheet.to_dict()}
@@ -233,18 +249,40 @@ OTHER_LAYER_COUNTS = ("specimens of other layer counts, e.g. 2, 4 and 8 layers (
 
 
 def check_fit(fit: tuple[str, ...]) -> tuple[str, ...]:
-    """The constants asked for: modulus, or modulus and ends."""
+    """The constants asked for: the modulus, with the ends, the crease yield or both."""
     if not fit or any(f not in FITS for f in fit) or len(set(fit)) != len(fit) or "modulus" not in fit:
-        raise SpecError("fit", f"= {','.join(fit)!r} must be modulus or modulus,ends", "fit = modulus,ends")
+        raise SpecError("fit", f"= {','.join(fit)!r} must be modulus, optionally with ends and yield",
+                        "fit = modulus,ends")
     return tuple(fit)
 
 
-def identifiable(k_body: np.ndarray, fit: tuple[str, ...]) -> None:
-    """Refuse data that cannot identify the constants asked for, saying what to add."""
-    n, p = len(k_body), len(fit)
+def check_yields(yields: Any) -> tuple[float, ...]:
+    """The yield grid: two or more distinct rotations in (0, 90) deg, sorted."""
+    try:
+        grid = tuple(sorted({float(y) for y in yields}))
+    except (TypeError, ValueError):
+        grid = ()
+    if len(grid) < 2 or not all(0.0 < y < 90.0 and math.isfinite(y) for y in grid):
+        raise SpecError("yields", f"= {yields!r} must be two or more distinct rotations in (0, 90) deg",
+                        "yields = 10,20,30,40")
+    return grid
+
+
+def enough_tests(n: int, fit: tuple[str, ...], cone_angles: Any = ()) -> None:
+    """Refuse, before anything is solved, too few tests for the constants or one cone angle for the yield."""
+    p = len(fit)
     if n < p + 1:
         raise SpecError("data", f"{n} test(s) for {p} constant(s) ({', '.join(fit)}): the fit needs at least "
                         f"{p + 1} for an interval", f"{p + 1 - n} more specimen(s)")
+    if "yield" in fit and len(set(cone_angles)) < 2:
+        raise SpecError("data", "every specimen has one cone angle: the crease yield shows in how K changes with "
+                        "the cone angle, so the tests cannot tell it from the modulus",
+                        "specimens of a second cone angle (e.g. 30 and 45 deg), or --fit without yield")
+
+
+def identifiable(k_body: np.ndarray, fit: tuple[str, ...], cone_angles: Any = ()) -> None:
+    """Refuse data that cannot identify the constants asked for, saying what to add."""
+    enough_tests(len(k_body), fit, cone_angles)
     if "ends" in fit:
         spread = float(k_body.max() / k_body.min())
         if spread < MIN_SPREAD:
@@ -293,15 +331,16 @@ def predicted(record: tuple[np.ndarray, np.ndarray], travel: float, s: float, c:
 
 
 def synthetic_record(spec, factor: float, ends: float, *, noise: float = 0.003, slack: float = 0.3, seed: int = 0,
-                     level: int = 1, base: Any = None) -> tuple[np.ndarray, np.ndarray]:
+                     level: int = 1, base: Any = None, cycle: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """What a test machine would record of ``spec`` on a sheet ``factor`` times as stiff as ``base`` with ends
-    of ``ends`` mm/N: the virtual test's record scaled and lengthened so, ``slack`` mm of travel before
-    contact and Gaussian force noise of ``noise`` of the largest force (for round-trip checks and examples)."""
+    of ``ends`` mm/N (its loading ``cycle``): the virtual test's record scaled and lengthened so, ``slack`` mm
+    of travel before contact and Gaussian force noise of ``noise`` of the largest force (for round-trip
+    checks and examples)."""
     from .model import PhysicsModel
     from .protocol import virtual_test
     from .sheet import resolve_sheet
 
-    vt = virtual_test(spec, PhysicsModel(sheet=resolve_sheet(base)), level=level, force_limit=math.inf)
+    vt = virtual_test(spec, PhysicsModel(sheet=resolve_sheet(base)), level=level, force_limit=math.inf, cycle=cycle)
     x, f = as_tested(vt.strokes, vt.forces, factor, ends)
     x = np.concatenate([np.linspace(0.0, slack, 10), slack + x[1:]])
     f = np.concatenate([np.zeros(10), f[1:]])
@@ -309,13 +348,11 @@ def synthetic_record(spec, factor: float, ends: float, *, noise: float = 0.003, 
     return x, f
 
 
-def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = FITS, level: int = 1,
-              name: str = "lab-calibrated", progress=None) -> LabCalibration:
-    """Fit the constants of ``fit`` to the tests (see module doc) and return the calibrated sheet."""
-    from scipy.optimize import least_squares
-
-    from .model import PhysicsModel
-    from .protocol import travel, virtual_test
+def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = ("modulus", "ends"), level: int = 1,
+              name: str = "lab-calibrated", progress=None, cycle: int = 1,
+              yields: tuple[float, ...] = YIELDS) -> LabCalibration:
+    """Fit the constants of ``fit`` to the tests (see module doc) and return the calibrated sheet; ``cycle``
+    is the loading the tests recorded (1: the first, of creases as folded)."""
     from .sheet import resolve_sheet
 
     fit = check_fit(fit)
@@ -323,20 +360,94 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
     if "ends" in fit and len({(t.spec.cone_angle, t.spec.n_layers, t.spec.geometry.rest_length) for t in tests}) == 1:
         raise SpecError("data", "every specimen has one cone angle and one layer count: the tests cannot tell the "
                         "sheet's modulus from the ends", OTHER_LAYER_COUNTS)
-    model = PhysicsModel(sheet=base)
+    km = np.array([t.stiffness for t in tests])
+    angles = [t.spec.cone_angle for t in tests]
+    enough_tests(len(tests), fit, angles)
+    grid = check_yields(yields) if "yield" in fit else (None,)
+    profile: list[_GridFit] = []
+    for y in grid:
+        sheet = base if y is None else base.replace(crease_yield_deg=y)
+        if progress and y is not None:
+            progress(f"crease yield {y:g} deg")
+        records, travels = _virtual_tests(tests, sheet, level, cycle, progress)
+        kb = np.array([predicted(r, tr, 1.0, 0.0) for r, tr in zip(records, travels)])
+        identifiable(kb, fit, angles)
+        profile.append(_fit_elastic(y, sheet, kb, records, travels, km, tuple(f for f in fit if f != "yield")))
+    best = min(profile, key=lambda g: g.ssr)
+    y, sheet, kb, k_pred = best.yield_deg, best.sheet, best.k_body, best.k_pred
+    s, se_s, c, se_c, fitted, notes = best.s, best.se_s, best.c, best.se_c, best.fitted, list(best.notes)
+    yield_se: float | None = None
+    yield_rows: list[dict[str, Any]] = []
+    if y is not None:
+        fitted = (*fitted, "yield")
+        yield_se, yield_rows, edge = _yield_profile(profile, len(fit))
+        if edge:
+            notes.append(f"the best crease yield, {y:g} deg, is at the edge of the grid searched "
+                         f"({', '.join(f'{g:g}' for g in grid)} deg): the best fit may lie beyond it (--yields)")
+    if not 1e-3 < s < 1e3:
+        raise SpecError("data", f"the fitted modulus factor {s:.3g} is not physical for this sheet",
+                        "tests of this sheet, or a base --sheet closer to it")
+    rows = tuple({"file": str(t.path), "cone_angle_deg": t.spec.cone_angle, "n_layers": t.spec.n_layers,
+                  "measured_N_per_m": float(m), "hookean_fraction": t.hookean_fraction,
+                  "model_body_N_per_m": float(b), "calibrated_N_per_m": float(p), "residual": float(p / m - 1.0)}
+                 for t, m, b, p in zip(tests, km, kb, k_pred))
+    rms = float(np.sqrt(np.mean((k_pred / km - 1.0) ** 2)))
+    source = (f"rebo calibrate: {len(tests)} tests, E = {s:.4g} x {base.E_MPa:g} MPa of '{base.name}'"
+              + (f", ends {c:.4g} mm/N" if "ends" in fitted else "")
+              + (f", creases yield past {y:g} deg (loading {cycle})" if y is not None else "")
+              + f"; rms residual {rms:.1%}")
+    calibrated = sheet.replace(E_MPa=base.E_MPa * s, end_compliance=c, name=name, source=source)
+    return LabCalibration(sheet=calibrated, base=base, fitted=fitted, modulus_factor=s, modulus_factor_se=se_s,
+                          end_compliance=c, end_compliance_se=se_c, rows=rows, rms_relative=rms,
+                          notes=tuple(notes), level=level, cycle=cycle, yield_deg_se=yield_se,
+                          yield_profile=tuple(yield_rows))
+
+
+def _virtual_tests(tests: list[LabTest], sheet: Any, level: int, cycle: int, progress) -> tuple[list, list]:
+    """Each test's virtual-test record on ``sheet`` (its loading ``cycle``) and its travel."""
+    from .model import PhysicsModel
+    from .protocol import travel, virtual_test
+
+    model = PhysicsModel(sheet=sheet)
     records, travels = [], []
     for t in tests:
         if progress:
             progress(f"virtual test of {t.path.name}")
-        vt = virtual_test(t.spec, model, level=level, force_limit=math.inf)
+        vt = virtual_test(t.spec, model, level=level, force_limit=math.inf,
+                          cycle=cycle if sheet.crease_yield_deg > 0 else 1)
         records.append((vt.strokes, vt.forces))
         travels.append(travel(t.spec))
-    km = np.array([t.stiffness for t in tests])
-    kb = np.array([predicted(r, tr, 1.0, 0.0) for r, tr in zip(records, travels)])
-    identifiable(kb, fit)
-    notes = []
+    return records, travels
 
-    def solve(fit_: tuple[str, ...]):
+
+@dataclass(frozen=True)
+class _GridFit:
+    """The modulus (and ends) fitted at one crease yield of the grid (None: the base sheet's, not searched)."""
+
+    yield_deg: float | None
+    sheet: Any
+    k_body: np.ndarray            # N/m, the virtual tests' K on the sheet as it is
+    k_pred: np.ndarray            # N/m, as tested with the fitted constants
+    k_meas: np.ndarray
+    s: float
+    se_s: float | None
+    c: float                      # mm/N
+    se_c: float | None
+    fitted: tuple[str, ...]
+    notes: tuple[str, ...] = ()
+
+    @property
+    def ssr(self) -> float:
+        return float(np.sum((self.k_pred / self.k_meas - 1.0) ** 2))
+
+
+def _fit_elastic(y: float | None, sheet: Any, kb: np.ndarray, records: list, travels: list, km: np.ndarray,
+                 fit: tuple[str, ...]) -> _GridFit:
+    """The modulus and the ends fitted to the records; ends that come out at their bound of 0 are dropped
+    and the modulus fitted alone."""
+    from scipy.optimize import least_squares
+
+    def solve(fit_: tuple[str, ...], notes: tuple[str, ...] = ()) -> _GridFit:
         s0, _, c0, _, _ = fit_constants(km, kb, fit_)         # the linear answer starts the exact fit
         ends = "ends" in fit_
 
@@ -352,31 +463,36 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
         r = sol.fun
         cov = float(r @ r) / dof * np.linalg.pinv(sol.jac.T @ sol.jac) if dof > 0 else None
         s = math.exp(sol.x[0])
-        se_s = None if cov is None else s * math.sqrt(cov[0, 0])
-        c = float(sol.x[1]) if ends else 0.0
-        se_c = None if cov is None or not ends else math.sqrt(cov[1, 1])
-        return s, se_s, c, se_c, km * (1.0 + r)
+        return _GridFit(yield_deg=y, sheet=sheet, k_body=kb, k_pred=km * (1.0 + r), k_meas=km, s=s,
+                        se_s=None if cov is None else s * math.sqrt(cov[0, 0]),
+                        c=float(sol.x[1]) if ends else 0.0,
+                        se_c=None if cov is None or not ends else math.sqrt(cov[1, 1]), fitted=fit_, notes=notes)
 
-    s, se_s, c, se_c, k_pred = solve(fit)
-    if "ends" in fit and c <= 1e-9:
-        notes.append("the ends came out at their bound of 0 mm/N: the data show no end compliance, so the "
-                     "modulus alone is fitted")
-        fit = ("modulus",)
-        s, se_s, c, se_c, k_pred = solve(fit)
-    if not 1e-3 < s < 1e3:
-        raise SpecError("data", f"the fitted modulus factor {s:.3g} is not physical for this sheet",
-                        "tests of this sheet, or a base --sheet closer to it")
-    rows = tuple({"file": str(t.path), "cone_angle_deg": t.spec.cone_angle, "n_layers": t.spec.n_layers,
-                  "measured_N_per_m": float(m), "hookean_fraction": t.hookean_fraction,
-                  "model_body_N_per_m": float(b), "calibrated_N_per_m": float(p), "residual": float(p / m - 1.0)}
-                 for t, m, b, p in zip(tests, km, kb, k_pred))
-    rms = float(np.sqrt(np.mean((k_pred / km - 1.0) ** 2)))
-    source = (f"rebo calibrate: {len(tests)} tests, E = {s:.4g} x {base.E_MPa:g} MPa of '{base.name}'"
-              + (f", ends {c:.4g} mm/N" if "ends" in fit else "") + f"; rms residual {rms:.1%}")
-    sheet = base.replace(E_MPa=base.E_MPa * s, end_compliance=c, name=name, source=source)
-    return LabCalibration(sheet=sheet, base=base, fitted=fit, modulus_factor=s, modulus_factor_se=se_s,
-                          end_compliance=c, end_compliance_se=se_c, rows=rows, rms_relative=rms,
-                          notes=tuple(notes), level=level)
+    first = solve(fit)
+    if "ends" in fit and first.c <= 1e-9:
+        return solve(("modulus",), ("the ends came out at their bound of 0 mm/N: the data show no end compliance, "
+                                    "so the modulus alone is fitted",))
+    return first
+
+
+def _yield_profile(profile: list[_GridFit], constants: int) -> tuple[float | None, list[dict], bool]:
+    """The yield's standard error from its grid neighbours (a profile: each refits the other constants and is
+    worse by dchi^2 = dSSR / s^2, so its 1 s.e. is |dy| / sqrt(dchi^2), the larger of the two neighbours'; a
+    neighbour within 1 s.e. counts its whole step, a lower bound), each grid point's fit, and whether the
+    best lies at the grid's edge."""
+    ssr = [g.ssr for g in profile]
+    ys = [float(g.yield_deg or 0.0) for g in profile]        # every grid point has one
+    best = int(np.argmin(ssr))
+    dof = len(profile[best].k_meas) - constants
+    s2 = ssr[best] / dof if dof > 0 else 0.0
+    se = None
+    for j in (best - 1, best + 1):
+        if 0 <= j < len(profile) and s2 > 0:
+            step = abs(ys[j] - ys[best]) / math.sqrt(max((ssr[j] - ssr[best]) / s2, 1.0))
+            se = step if se is None else max(se, step)
+    rows = [{"yield_deg": g.yield_deg, "modulus_factor": g.s, "rms_relative_residual": math.sqrt(q / len(g.k_meas))}
+            for g, q in zip(profile, ssr)]
+    return se, rows, best in (0, len(profile) - 1)
 
 
 def sheet_toml(cal: LabCalibration) -> str:
@@ -390,6 +506,11 @@ def sheet_toml(cal: LabCalibration) -> str:
     if "ends" in cal.fitted:
         se_c = cal.end_compliance_se
         lines.append(f"# end compliance {cal.end_compliance:.5g} mm/N" + (f" +- {se_c:.2g}" if se_c else ""))
+    if "yield" in cal.fitted:
+        se_y = cal.yield_deg_se
+        lines.append(f"# crease yield {sh.crease_yield_deg:g} deg" + (f" +- {se_y:.2g}" if se_y else "")
+                     + f" (loading {cal.cycle}); rms over the grid: " + ", ".join(
+                         f"{g['yield_deg']:g} deg {g['rms_relative_residual']:.2%}" for g in cal.yield_profile))
     for r in cal.rows:
         lines.append(f"# {Path(r['file']).name}: measured {r['measured_N_per_m']:.1f} N/m, calibrated "
                      f"{r['calibrated_N_per_m']:.1f} N/m ({r['residual']:+.1%})")
@@ -409,6 +530,6 @@ def _q(text: str) -> str:
     return json.dumps(text)
 
 
-__all__ = ["FITS", "Curve", "LabCalibration", "LabTest", "as_tested", "calibrate", "check_fit", "clean",
-           "fit_constants", "identifiable",
-           "load_tests", "read_curve", "sheet_toml", "synthetic_record"]
+__all__ = ["FITS", "YIELDS", "Curve", "LabCalibration", "LabTest", "as_tested", "calibrate", "check_fit",
+           "check_yields", "clean", "enough_tests", "fit_constants", "identifiable", "load_tests", "read_curve",
+           "sheet_toml", "synthetic_record"]
