@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -260,7 +261,16 @@ def chain_edges(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
     first edge."""
     if not len(edges):
         return []
-    ends = coords[edges]                                       # (E, 2, 2)
+    edges = np.ascontiguousarray(edges, dtype=np.int64)
+    return [coords[c] if len(c) == 2 else _drop_straight(coords[c])
+            for c in _chains(edges.tobytes(), len(edges))]
+
+
+@lru_cache(maxsize=64)
+def _chains(edges_bytes: bytes, count: int) -> tuple[np.ndarray, ...]:
+    """The vertex indices of each chain of ``chain_edges``: they depend on which vertices the edges join,
+    not where the vertices are, so a new design of the same counts walks no edge again (cached)."""
+    edges = np.frombuffer(edges_bytes, dtype=np.int64).reshape(count, 2)
     degree = np.bincount(edges.ravel())
     alone = (degree[edges] != 2).all(axis=1)
     through = (degree == 2).tolist()                   # most creases: nothing to join
@@ -272,7 +282,7 @@ def chain_edges(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
     out: list[np.ndarray] = []
     for start in range(len(edges)):
         if alone[start]:
-            out.append(ends[start])
+            out.append(edges[start])
             continue
         if seen[start]:
             continue
@@ -289,9 +299,8 @@ def chain_edges(edges: np.ndarray, coords: np.ndarray) -> list[np.ndarray]:
                 e, cur = nxt, (b if a == cur else a)
                 walk.append(cur)
             halves.append(walk)
-        chain = halves[0][::-1] + halves[1]
-        out.append(_drop_straight(coords[chain]))
-    return out
+        out.append(np.array(halves[0][::-1] + halves[1]))
+    return tuple(out)
 
 
 def _bends(prev: np.ndarray, points: np.ndarray, nxt: np.ndarray) -> np.ndarray:

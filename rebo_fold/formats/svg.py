@@ -30,8 +30,9 @@ def _num(x: float) -> str:
 
 def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
     """svgwrite makes the document, its layers and its text; the strokes (a pattern's hundreds of
-    lines) are added to its tree as plain ElementTree elements with the attributes svgwrite would
-    write, in its order, so the bytes are the same at a third of the cost of a svgwrite object each."""
+    lines) are written as the text svgwrite would write for them (its attributes, in its order), each
+    coordinate formatted once, and put where a marker stands in each layer: the same bytes, at a
+    fraction of the cost of a svgwrite (or ElementTree) object each."""
     u = prof.user_unit
     w, h = drawing.width, drawing.height
     dwg = svgwrite.Drawing(size=(f"{_num(w)}mm", f"{_num(h)}mm"), profile="full", debug=False,
@@ -54,6 +55,7 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
         return num(float(p[0]) / u), num((h - float(p[1])) / u)
 
     groups: dict[Operation, ElementTree.Element] = {}
+    strokes: dict[int, list[str]] = {}         # id of a layer element -> its strokes' text
 
     def target(op: Operation) -> ElementTree.Element:
         if prof.flat:
@@ -65,30 +67,49 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
             groups[op] = g.get_xml()
         return groups[op]
 
+    def written(item: Item) -> list[str]:
+        el = target(item.op)
+        if id(el) not in strokes:              # the marker keeps the strokes' place among its children
+            strokes[id(el)] = []
+            el.append(ElementTree.Comment(_marker(el)))
+        return strokes[id(el)]
+
     def add(item: Item, tag: str, attrs: dict[str, str], named: bool = True) -> None:
         if item.name and named:
-            attrs["id"] = item.name
-        ElementTree.SubElement(target(item.op), tag, dict(sorted(attrs.items())))    # svgwrite's order
+            attrs["id"] = _escape(item.name)
+        written(item).append(_element(tag, attrs))
+
+    def line(item: Item, look: tuple, x1: str, y1: str, x2: str, y2: str, named: bool = True) -> None:
+        if item.name and named:
+            add(item, "line", {"x1": x1, "y1": y1, "x2": x2, "y2": y2, **styles[look]}, named)
+        else:                                  # the style's attributes all sort before x1
+            written(item).append(f'<line{style_text[look]} x1="{x1}" x2="{x2}" y1="{y1}" y2="{y2}" />')
 
     for op in CUT_ORDER:                       # create the layers in cut order
         if prof.has(op) and not prof.flat:
             target(op)
     styles: dict[tuple, dict[str, str]] = {}
+    style_text: dict[tuple, str] = {}
     for item in drawing.ordered():
         if not prof.has(item.op):              # the profile has no such layer (simulator: no labels)
             continue
         look = (item.op, item.role, isinstance(item, Path2D), item.fold_angle if isinstance(item, Path2D) else 0.0)
         if look not in styles:
-            styles[look] = _stroke(item, prof)
+            styles[look] = {k: _escape(v) for k, v in _stroke(item, prof).items()}
+            style_text[look] = _attributes(styles[look])
+            assert max(styles[look]) < "x1", "a line's coordinates are written after its style"
         attrs = styles[look]
         if isinstance(item, Circle):
             cx, cy = pt(item.centre)
             add(item, "circle", {"cx": cx, "cy": cy, "r": _num(item.radius / u), **attrs})
-        elif prof.flat or (len(item.points) == 2 and not item.closed and not item.is_arced):
+        elif not prof.flat and len(item.points) == 2 and not item.closed and not item.is_arced:
+            (x1, y1), (x2, y2) = item.points.tolist()           # most creases: one straight line
+            line(item, look, num(x1 / u), num((h - y1) / u), num(x2 / u), num((h - y2) / u))
+        elif prof.flat:
             for i, (p, q, b) in enumerate(item.segments()):    # flat files: one element per segment
                 if arcs.is_straight(b):
                     (x1, y1), (x2, y2) = pt(p), pt(q)
-                    add(item, "line", {"x1": x1, "y1": y1, "x2": x2, "y2": y2, **attrs}, named=i == 0)
+                    line(item, look, x1, y1, x2, y2, named=i == 0)
                 else:                                        # ids stay unique
                     add(item, "path", {"d": f"M {' '.join(pt(p))} {_arc_to(p, q, b, pt, u)}", **attrs},
                         named=i == 0)
@@ -103,7 +124,38 @@ def drawing_to_svg(drawing: Drawing, prof: Profile) -> bytes:
             el.attribs["lengthAdjust"] = "spacingAndGlyphs"
         target(text.op).append(el.get_xml())
     root.extend(groups.values())
-    return ElementTree.tostring(root, encoding="unicode").encode() + b"\n"
+    out = ElementTree.tostring(root, encoding="unicode")
+    for layer in (root, *groups.values()):
+        if id(layer) in strokes:
+            out = out.replace(f"<!--{_marker(layer)}-->", "".join(strokes[id(layer)]), 1)
+    return out.encode() + b"\n"
+
+
+def _marker(layer: ElementTree.Element) -> str:
+    return f"rebo-strokes-{id(layer)}"
+
+
+def _element(tag: str, attrs: dict[str, str]) -> str:
+    """An empty element as ElementTree writes it."""
+    return f"<{tag}{_attributes(attrs)} />"
+
+
+def _attributes(attrs: dict[str, str]) -> str:
+    """Attributes as ElementTree writes them, sorted (svgwrite's order); the values are numbers or escaped
+    already (``_escape``: ids and styles)."""
+    return "".join(f' {k}="{v}"' for k, v in sorted(attrs.items()))
+
+
+_ESCAPES = (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ('"', "&quot;"), ("\r", "&#13;"), ("\n", "&#10;"),
+            ("\t", "&#09;"))
+
+
+def _escape(value: str) -> str:
+    """An attribute value as ElementTree escapes it."""
+    for raw, entity in _ESCAPES:
+        if raw in value:
+            value = value.replace(raw, entity)
+    return value
 
 
 def _stroke(item: Item, prof: Profile) -> dict[str, str]:
