@@ -10,7 +10,7 @@
   (``calibration.uncertainty``, packaged with the fit: 11 % at 45 deg to 37 %
   at 20 deg, since the model misses the law by that much) for the packaged
   sheet and sheets that carry its crease constants; calibration v2's worked
-  sheet (``calibration.worked_uncertainty``: 3-5 %, its modulus factor and
+  sheet (``calibration.worked_uncertainty``: 3-6.5 %, its modulus factor and
   a profile over the searched yields) for that sheet.  A lab's own sheet
   (``rebo calibrate``) has its own standard errors and none is assumed here.
 * **model**: what a fit's covariance cannot see, sized from the measured
