@@ -59,8 +59,10 @@ def main() -> None:
 
     base = PhysicsModel().sheet
     target = np.array([law(b) for b in BETAS])
-    earlier = json.loads(args.reuse.read_text()) if args.reuse else {"fits": [], "softening": SOFTENING}
-    kept = {r["yield_deg"]: r for r in earlier["fits"] if earlier["softening"] == SOFTENING}
+    earlier = json.loads(args.reuse.read_text()) if args.reuse else {"fits": []}
+    if args.reuse and (earlier.get("softening") != SOFTENING or earlier.get("base_sheet") != base.to_dict()):
+        raise SystemExit(f"--reuse {args.reuse}: its fits are of another softening or base sheet; fit again")
+    kept = {r["yield_deg"]: r for r in earlier["fits"]}
     fits = []
     t0 = time.perf_counter()
     for y in args.yields:
@@ -92,7 +94,8 @@ def main() -> None:
     pair = protocol.virtual_test(preset("juggler"), model, cycle=2)
     predictions["juggler pair"] = {"predicted_N_per_m": pair.fit.slope, "measured_N_per_m": [1035.0],
                                    "hookean_share": pair.fit.fraction}
-    summary = {"version": "v2-worked", "softening": SOFTENING, "fits": fits, "chosen": {"yield_deg": y,
+    summary = {"version": "v2-worked", "softening": SOFTENING, "base_sheet": base.to_dict(), "fits": fits,
+               "chosen": {"yield_deg": y,
                "modulus_factor": f, "E_MPa": sheet.E_MPa, "rms_residual": best["rms_residual"]},
                "betas_deg": list(BETAS), "law_N_per_m": target.tolist(),
                "first_loading_N_per_m": first, "predictions": predictions,

@@ -113,14 +113,35 @@ def test_calibrate_finds_the_crease_yield_from_two_cone_angles(worked_lab, tmp_p
     assert cal["crease_yield_deg"] == TRUE_YIELD and cal["modulus_factor"] == pytest.approx(TRUE_FACTOR, rel=0.03)
     rms = {g["yield_deg"]: g["rms_relative_residual"] for g in cal["yield_profile"]}
     assert min(rms, key=rms.get) == TRUE_YIELD and rms[10.0] > 2 * rms[20.0] and rms[30.0] > 2 * rms[20.0]
-    assert 0 < cal["crease_yield_deg_se"] < 10 and cal["rms_relative_residual"] < 0.02
-    assert not any("edge of the grid" in n for n in cal["notes"])
+    # the grid's own resolution (10 deg / sqrt 12) is the floor of the yield's standard error
+    assert 10 / 12 ** 0.5 <= cal["crease_yield_deg_se"] < 10 and cal["rms_relative_residual"] < 0.02
+    assert not any("edge of the grid" in n or "not pinned" in n for n in cal["notes"])
     sheet = load_sheet(out)                                  # the file --sheet takes, with its yield
     assert sheet.crease_yield_deg == TRUE_YIELD and sheet.E_MPa == pytest.approx(cal["E_MPa"])
     assert "# crease yield 20 deg" in out.read_text()
-    text = runner.invoke(app, ["calibrate", *files, "--fit", "modulus,yield", "--cycle", "2", "--yields",
-                               "10,20"]).stdout               # the grid's edge is said (cached paths: fast)
-    assert "creases yield past 20 deg" in text and "(loading 2; rms at 10 deg" in text
+    edge = runner.invoke(app, ["calibrate", *files, "--fit", "modulus,yield", "--cycle", "2", "--yields",
+                               "10,20"])                      # cached paths: fast
+    assert edge.exit_code == 0 and "creases yield past 20 deg" in edge.stdout
+    assert "(loading 2; rms at 10 deg" in edge.stdout and "edge of the grid searched (10, 20 deg)" in edge.stderr
+
+
+def test_the_yield_profile_gives_no_standard_error_where_the_grid_cannot_tell():
+    from rebo_fold.stiffness.physics.lab import _GridFit, _yield_profile
+
+    km = np.array([100.0, 200.0, 300.0, 400.0])
+
+    def at(y: float, miss: float, s: float = 1.0) -> _GridFit:
+        k = km * (1 + np.array([miss, -miss, miss, -miss]))
+        return _GridFit(yield_deg=y, sheet=None, k_body=km, k_pred=k, k_meas=km, s=s, se_s=0.01, c=0.0, se_c=None,
+                        fitted=("modulus",))
+
+    sharp = _yield_profile([at(10, 0.2, 1.5), at(20, 0.01), at(30, 0.2, 0.7)], 2)
+    s2 = 4 * 0.01 ** 2 / 2
+    dchi2 = 4 * (0.2 ** 2 - 0.01 ** 2) / s2
+    assert sharp.yield_se == pytest.approx(np.hypot(10 / np.sqrt(dchi2), 10 / np.sqrt(12)))
+    assert sharp.log_modulus == pytest.approx(np.log(1.5) / np.sqrt(dchi2)) and not sharp.edge
+    flat = _yield_profile([at(10, 0.01), at(20, 0.01), at(30, 0.0101)], 2)     # the yield changes nothing
+    assert flat.yield_se is None and flat.unpinned == "20" and flat.edge
 
 
 @pytest.mark.parametrize("extra, words", [
@@ -129,12 +150,30 @@ def test_calibrate_finds_the_crease_yield_from_two_cone_angles(worked_lab, tmp_p
     (["--fit", "modulus,yield", "--yields", "20"], "--yields"),
     (["--fit", "modulus,yield", "--yields", "10,soft"], "--yields"),
     (["--fit", "modulus,yield", "--cycle", "0"], "--cycle"),
+    (["--fit", "modulus,yield", "--sheet", "SOFT"], "crease_softening = 1"),
 ])
-def test_a_yield_the_data_cannot_carry_is_refused(lab, extra, words):
-    res = runner.invoke(app, ["calibrate", str(lab / "n1.csv"), str(lab / "n2.csv"), str(lab / "n4.csv"), *extra])
+def test_a_yield_the_data_cannot_carry_is_refused(lab, worked_lab, tmp_path, extra, words):
+    files = [str(lab / "n1.csv"), str(lab / "n2.csv"), str(lab / "n4.csv")]
+    if "SOFT" in extra:                                   # two cone angles, a sheet whose yield does nothing
+        (tmp_path / "soft.toml").write_text("[sheet]\nE_MPa = 3000\nnu = 0.3\nthickness = 0.2\n"
+                                            "crease_width = 0.625\ncrease_factor = 0.04\ncrease_softening = 1.0\n")
+        extra = [str(tmp_path / "soft.toml") if e == "SOFT" else e for e in extra]
+        files = sorted(str(p) for p in worked_lab.glob("*.csv"))
+    res = runner.invoke(app, ["calibrate", *files, *extra])
     assert res.exit_code == 2, res.output
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and words in lines[0], res.stderr
+
+
+def test_repeats_of_two_specimens_cannot_identify_three_constants(worked_lab, tmp_path):
+    for i, name in enumerate(("b45n2", "b45n2", "b30n2", "b30n2")):
+        for ext in ("csv", "toml"):
+            (tmp_path / f"r{i}.{ext}").write_text((worked_lab / f"{name}.{ext}").read_text())
+    res = runner.invoke(app, ["calibrate", *(str(tmp_path / f"r{i}.csv") for i in range(4)), "--fit",
+                              "modulus,ends,yield"])
+    assert res.exit_code == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "2 distinct specimen(s)" in lines[0] and "3 constants" in lines[0], res.stderr
 
 
 def test_the_fit_and_its_refusals_on_their_own():

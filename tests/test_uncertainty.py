@@ -100,13 +100,23 @@ def test_calibration_v2s_sheet_gets_v2s_term_and_a_changed_one_none():
         (root / "docs" / "data" / "calibration_v2_worked.json").read_text()))))      # made from the data file
     v2 = load_sheet(root / "examples" / "sheets" / "synthetic-paper-worked-v2.toml")
     at = packaged["relative_sigma_at_law_points"]
-    assert calibration_share(v2, 45.0, loading=True) == at["45"]
-    assert calibration_share(v2, 32.5, loading=True) == pytest.approx((at["30"] + at["35"]) / 2)
-    assert calibration_share(v2, 45.0) == packaged["relative_sigma_modulus_factor"]    # the tangent: elastic
-    assert max(at.values()) < 0.5 * calibration_share(sheet_preset("synthetic-paper-8mil"), 45.0)
+    assert calibration_share(v2, 45.0, loading=2) == at["45"] == calibration_share(v2, 45.0, loading=3)
+    assert calibration_share(v2, 32.5, loading=2) == pytest.approx((at["30"] + at["35"]) / 2)
+    # v2 was fitted to second loadings: its tangent and first loading (4-5x the law) are not covered
+    assert calibration_share(v2, 45.0) is None and calibration_share(v2, 45.0, loading=1) is None
+    paper = sheet_preset("synthetic-paper-8mil")
+    v1 = calibration_share(paper, 45.0)
+    assert max(at.values()) < 0.7 * v1
     for changed in (v2.replace(crease_yield_deg=30.0), v2.replace(E_MPa=v2.E_MPa * 1.01),
-                    v2.replace(crease_softening=0.2)):
-        assert calibration_share(changed, 45.0, loading=True) is None
+                    v2.replace(crease_softening=0.2), v2.replace(nu=0.4), v2.replace(crease_relaxation=0.5),
+                    v2.replace(end_compliance=0.1)):
+        assert calibration_share(changed, 45.0, loading=2) is None
+    # v1's crease description: its term for the tangent whatever the yield (elastic at rest, the same K) and
+    # for records of elastic creases; none for records of creases that yield with constants nobody fitted
+    yielding = paper.replace(crease_yield_deg=30.0)
+    assert calibration_share(yielding, 45.0) == v1 == calibration_share(paper, 45.0, loading=1)
+    assert calibration_share(yielding, 45.0, loading=2) is None
+    assert calibration_share(paper.replace(E_MPa=3900.0, end_compliance=0.4), 45.0) == v1     # a lab's sheet
 
 
 def test_the_cli_and_json_carry_the_interval():

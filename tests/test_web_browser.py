@@ -289,6 +289,9 @@ def test_the_paper_s_test_runs_on_the_physics_model_when_asked_for(watched):
     assert float(test.get_attribute("data-hookean")) == pytest.approx(expected["hookean_fraction_of_travel"])
     assert float(test.locator(".interval").get_attribute("data-low")) == pytest.approx(
         expected["interval"]["low_N_per_m"])
+    band = test.locator(".interval").inner_text()                        # each term, and what is not in it
+    assert f"calibration {100 * expected['interval']['relative_calibration']:.1f} %" in band
+    assert "mesh level shapes the record" in band, band
     assert "record ends at" in test.inner_text() and physics.locator("[data-protocol]").count() == 0
     names = page.evaluate("() => document.getElementById('curve').data.map((t) => t.name)")
     assert "the paper's test: its record" in names, names

@@ -26,7 +26,7 @@ def _fit_list(text: str | Sequence[str]) -> tuple[str, ...]:
 def _numbers(text: str | Sequence[float]) -> list[Any]:
     """``--yields``' comma list (its numbers checked by the kernel, ``lab.check_yields``)."""
     if not isinstance(text, str):
-        return list(text)
+        return list(text) if isinstance(text, (list, tuple)) else [text]
     out: list[Any] = []
     for word in (w.strip() for w in text.split(",") if w.strip()):
         try:

@@ -278,10 +278,15 @@ function showStiffness(answers) {
 
 // ------------------------------------------------------------------ stiffness models
 
+// a K's interval: its band and each term, or that a term was not estimated (a record's note says what is not in it)
 function intervalLine(iv) {
+  const terms = ["discretisation", "calibration", "model"].map((t) => {
+    const share = iv[`relative_${t}`];
+    return share === null || share === undefined ? `${t} not estimated` : `${t} ${fmt(100 * share, 1)} %`;
+  }).join(", ");
   return `<div class="interval" data-low="${iv.low_N_per_m}" data-high="${iv.high_N_per_m}">
     interval ${fmt(iv.low_N_per_m, 0)}–${fmt(iv.high_N_per_m, 0)} N/m (±${fmt(100 * iv.relative_total, 0)} %,
-    1 sigma: discretisation, calibration and model error)</div>`;
+    1 sigma: ${terms})${iv.note ? `<div class="note">${esc(iv.note)}</div>` : ""}</div>`;
 }
 
 // The physics model's virtual test (the paper's compression, as `rebo stiffness --protocol paper`): a button

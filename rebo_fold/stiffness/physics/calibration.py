@@ -208,6 +208,17 @@ def load_fit() -> PhysicsFit:
 
 # --------------------------------------------------------------------------- v2: worked creases
 
+
+def profile_sigma(delta: float, dssr: float, s2: float) -> float | None:
+    """One sigma of a quantity that moves by ``delta`` from the best fit of a grid search to a neighbour
+    whose best fit is worse by ``dssr`` (``s2``: the best fit's residual variance): on a locally quadratic
+    profile dchi^2 = dssr / s2 and the sigma is |delta| / sqrt(dchi^2).  None when the neighbour lies
+    within one sigma (dchi^2 < 1): the grid is too coarse to say more than that it is at least |delta|."""
+    if s2 <= 0:
+        return None
+    dchi2 = dssr / s2
+    return abs(delta) / math.sqrt(dchi2) if dchi2 >= 1.0 else None
+
 WORKED_UNCERTAINTY_FILE = "calibration_v2_worked_uncertainty.json"
 
 
@@ -233,9 +244,9 @@ def worked_uncertainty(summary: dict[str, Any]) -> dict[str, Any]:
     yield_term = np.zeros(n)
     for other in neighbours:
         r = np.asarray(other["residuals"], dtype=float)
-        dchi2 = (float(r @ r) - float(res @ res)) / s2
-        moved = np.abs(np.asarray(other["K_fitted_N_per_m"], dtype=float) / k_best - 1.0)
-        yield_term = np.maximum(yield_term, moved / math.sqrt(max(dchi2, 1.0)))
+        dssr = float(r @ r) - float(res @ res)
+        moved = np.asarray(other["K_fitted_N_per_m"], dtype=float) / k_best - 1.0
+        yield_term = np.maximum(yield_term, [profile_sigma(d, dssr, s2) or abs(d) for d in moved])
     rel = np.sqrt(factor ** 2 + yield_term ** 2)
     chosen = summary["chosen"]
     return {"version": summary["version"],
@@ -269,12 +280,15 @@ def has_v1_creases(sheet: Sheet) -> bool:
 
 
 def is_worked_v2(sheet: Sheet) -> bool:
-    """True for calibration v2's worked sheet: v1's creases with v2's yield, softening and fitted modulus
-    (the sheet file rounds E to 6 digits)."""
+    """True for calibration v2's worked sheet: the packaged sheet with v2's yield, softening and fitted
+    modulus (the sheet file rounds E to 6 digits), and nothing else changed that enters K."""
     v2 = load_worked_uncertainty()
+    paper = load_fit().sheet
     if not v2 or sheet.crease_yield_deg <= 0 or not has_v1_creases(sheet):
         return False
     fitted = v2["applies_to"]
     return (sheet.crease_yield_deg == fitted["crease_yield_deg"]
             and sheet.crease_softening == fitted["crease_softening"]
-            and abs(sheet.E_MPa / fitted["E_MPa"] - 1.0) < 1e-5)
+            and abs(sheet.E_MPa / fitted["E_MPa"] - 1.0) < 1e-5
+            and sheet.nu == paper.nu and sheet.crease_relaxation == paper.crease_relaxation
+            and sheet.end_compliance == paper.end_compliance)

@@ -263,17 +263,23 @@ def check_yields(yields: Any) -> tuple[float, ...]:
     except (TypeError, ValueError):
         grid = ()
     if len(grid) < 2 or not all(0.0 < y < 90.0 and math.isfinite(y) for y in grid):
-        raise SpecError("yields", f"= {yields!r} must be two or more distinct rotations in (0, 90) deg",
+        shown = ",".join(map(str, yields)) if isinstance(yields, (list, tuple)) else str(yields)
+        raise SpecError("yields", f"= {shown} must be two or more distinct rotations in (0, 90) deg",
                         "yields = 10,20,30,40")
     return grid
 
 
-def enough_tests(n: int, fit: tuple[str, ...], cone_angles: Any = ()) -> None:
-    """Refuse, before anything is solved, too few tests for the constants or one cone angle for the yield."""
+def enough_tests(n: int, fit: tuple[str, ...], cone_angles: Any = (), conditions: int | None = None) -> None:
+    """Refuse, before anything is solved, too few tests for the constants, fewer distinct specimens
+    (``conditions``: cone angle, layers, rest length) than constants, or one cone angle for the yield."""
     p = len(fit)
     if n < p + 1:
         raise SpecError("data", f"{n} test(s) for {p} constant(s) ({', '.join(fit)}): the fit needs at least "
                         f"{p + 1} for an interval", f"{p + 1 - n} more specimen(s)")
+    if conditions is not None and conditions < p:
+        raise SpecError("data", f"{conditions} distinct specimen(s) (cone angle, layers) for {p} constants "
+                        f"({', '.join(fit)}): repeats of one specimen do not identify another constant",
+                        f"{p - conditions} more specimen(s) of another cone angle or layer count")
     if "yield" in fit and len(set(cone_angles)) < 2:
         raise SpecError("data", "every specimen has one cone angle: the crease yield shows in how K changes with "
                         "the cone angle, so the tests cannot tell it from the modulus",
@@ -362,7 +368,11 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
                         "sheet's modulus from the ends", OTHER_LAYER_COUNTS)
     km = np.array([t.stiffness for t in tests])
     angles = [t.spec.cone_angle for t in tests]
-    enough_tests(len(tests), fit, angles)
+    enough_tests(len(tests), fit, angles,
+                 len({(t.spec.cone_angle, t.spec.n_layers, t.spec.geometry.rest_length) for t in tests}))
+    if "yield" in fit and base.crease_softening >= 1.0:
+        raise SpecError("fit", "yield: the base sheet's creases keep their whole stiffness past yield "
+                        "(crease_softening = 1), so the yield changes nothing to fit", "crease_softening = 0.1")
     grid = check_yields(yields) if "yield" in fit else (None,)
     profile: list[_GridFit] = []
     for y in grid:
@@ -372,7 +382,8 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
         records, travels = _virtual_tests(tests, sheet, level, cycle, progress)
         kb = np.array([predicted(r, tr, 1.0, 0.0) for r, tr in zip(records, travels)])
         identifiable(kb, fit, angles)
-        profile.append(_fit_elastic(y, sheet, kb, records, travels, km, tuple(f for f in fit if f != "yield")))
+        profile.append(_fit_elastic(y, sheet, kb, records, travels, km, tuple(f for f in fit if f != "yield"),
+                                    searched=int("yield" in fit)))
     best = min(profile, key=lambda g: g.ssr)
     y, sheet, kb, k_pred = best.yield_deg, best.sheet, best.k_body, best.k_pred
     s, se_s, c, se_c, fitted, notes = best.s, best.se_s, best.c, best.se_c, best.fitted, list(best.notes)
@@ -380,10 +391,17 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
     yield_rows: list[dict[str, Any]] = []
     if y is not None:
         fitted = (*fitted, "yield")
-        yield_se, yield_rows, edge = _yield_profile(profile, len(fit))
-        if edge:
+        prof = _yield_profile(profile, len(fit))
+        yield_se, yield_rows = prof.yield_se, prof.rows
+        se_s = None if se_s is None else s * math.hypot(se_s / s, prof.log_modulus)    # the yield's trade-off too
+        se_c = None if se_c is None else math.hypot(se_c, prof.ends)
+        if prof.edge:
             notes.append(f"the best crease yield, {y:g} deg, is at the edge of the grid searched "
                          f"({', '.join(f'{g:g}' for g in grid)} deg): the best fit may lie beyond it (--yields)")
+        if prof.unpinned:
+            notes.append(f"the crease yield is not pinned by these tests: at {prof.unpinned} deg the residual is "
+                         "within its noise of the best, so no standard error is given (add cone angles, or "
+                         "tests that work the creases differently)")
     if not 1e-3 < s < 1e3:
         raise SpecError("data", f"the fitted modulus factor {s:.3g} is not physical for this sheet",
                         "tests of this sheet, or a base --sheet closer to it")
@@ -442,9 +460,10 @@ class _GridFit:
 
 
 def _fit_elastic(y: float | None, sheet: Any, kb: np.ndarray, records: list, travels: list, km: np.ndarray,
-                 fit: tuple[str, ...]) -> _GridFit:
+                 fit: tuple[str, ...], searched: int = 0) -> _GridFit:
     """The modulus and the ends fitted to the records; ends that come out at their bound of 0 are dropped
-    and the modulus fitted alone."""
+    and the modulus fitted alone.  ``searched``: constants fitted outside (the yield), which the residuals'
+    degrees of freedom lose too."""
     from scipy.optimize import least_squares
 
     def solve(fit_: tuple[str, ...], notes: tuple[str, ...] = ()) -> _GridFit:
@@ -459,7 +478,7 @@ def _fit_elastic(y: float | None, sheet: Any, kb: np.ndarray, records: list, tra
         lo = [-7.0] + ([0.0] if ends else [])
         hi = [7.0] + ([10.0] if ends else [])
         sol = least_squares(residuals, x0, bounds=(lo, hi), diff_step=1e-3, xtol=1e-10, ftol=1e-12)
-        dof = len(km) - len(x0)
+        dof = len(km) - len(x0) - searched
         r = sol.fun
         cov = float(r @ r) / dof * np.linalg.pinv(sol.jac.T @ sol.jac) if dof > 0 else None
         s = math.exp(sol.x[0])
@@ -475,24 +494,49 @@ def _fit_elastic(y: float | None, sheet: Any, kb: np.ndarray, records: list, tra
     return first
 
 
-def _yield_profile(profile: list[_GridFit], constants: int) -> tuple[float | None, list[dict], bool]:
-    """The yield's standard error from its grid neighbours (a profile: each refits the other constants and is
-    worse by dchi^2 = dSSR / s^2, so its 1 s.e. is |dy| / sqrt(dchi^2), the larger of the two neighbours'; a
-    neighbour within 1 s.e. counts its whole step, a lower bound), each grid point's fit, and whether the
-    best lies at the grid's edge."""
+@dataclass(frozen=True)
+class _Profile:
+    """What the grid says about the yield and what its trade-off adds to the other constants."""
+
+    yield_se: float | None        # deg, None when a neighbour lies within 1 sigma (``unpinned``)
+    log_modulus: float            # the yield's share of the modulus factor's 1 sigma, in log
+    ends: float                   # mm/N
+    rows: list[dict[str, Any]]
+    edge: bool                    # the best yield is the first or last of the grid
+    unpinned: str = ""            # the neighbours within 1 sigma, deg
+
+
+def _yield_profile(profile: list[_GridFit], constants: int) -> _Profile:
+    """The profile over the yield grid (``calibration.profile_sigma``): the yield's standard error is the
+    larger of the two neighbours' |dy| / sqrt(dchi^2), in quadrature with the grid's own resolution
+    (step / sqrt(12): the best grid point is within half a step of the best yield); the modulus and the
+    ends get the neighbours' moves over sqrt(dchi^2) (their whole move where a neighbour is within 1
+    sigma: a lower bound)."""
+    from .calibration import profile_sigma
+
     ssr = [g.ssr for g in profile]
     ys = [float(g.yield_deg or 0.0) for g in profile]        # every grid point has one
     best = int(np.argmin(ssr))
     dof = len(profile[best].k_meas) - constants
     s2 = ssr[best] / dof if dof > 0 else 0.0
-    se = None
+    sigma_y, log_s, ends, steps, unpinned = 0.0, 0.0, 0.0, [], []
     for j in (best - 1, best + 1):
-        if 0 <= j < len(profile) and s2 > 0:
-            step = abs(ys[j] - ys[best]) / math.sqrt(max((ssr[j] - ssr[best]) / s2, 1.0))
-            se = step if se is None else max(se, step)
+        if not 0 <= j < len(profile):
+            continue
+        dssr, g = ssr[j] - ssr[best], profile[j]
+        steps.append(abs(ys[j] - ys[best]))
+        one = profile_sigma(ys[j] - ys[best], dssr, s2)
+        if one is None:
+            unpinned.append(f"{ys[j]:g}")
+        sigma_y = max(sigma_y, one or 0.0)
+        moved_s, moved_c = math.log(g.s / profile[best].s), g.c - profile[best].c
+        log_s = max(log_s, profile_sigma(moved_s, dssr, s2) or abs(moved_s))
+        ends = max(ends, profile_sigma(moved_c, dssr, s2) or abs(moved_c))
     rows = [{"yield_deg": g.yield_deg, "modulus_factor": g.s, "rms_relative_residual": math.sqrt(q / len(g.k_meas))}
             for g, q in zip(profile, ssr)]
-    return se, rows, best in (0, len(profile) - 1)
+    se = None if unpinned or s2 <= 0 else math.hypot(sigma_y, max(steps) / math.sqrt(12.0))
+    return _Profile(yield_se=se, log_modulus=log_s, ends=ends, rows=rows, edge=best in (0, len(profile) - 1),
+                    unpinned=" and ".join(unpinned))
 
 
 def sheet_toml(cal: LabCalibration) -> str:

@@ -419,7 +419,7 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     return VirtualTest(fit=fit, strokes=strokes, forces=forces, raw_tangent=raw_tangent,
                        model_stiffness=model_k, level=level, unit_layers=unit_layers, spread=spread,
                        stopped=stopped, mount_stiffness=mount_stiffness, parts=facts, cycle=cycle,
-                       interval=record_interval(fit.slope, results), seconds=time.perf_counter() - t0)
+                       interval=record_interval(fit.slope, results, cycle), seconds=time.perf_counter() - t0)
 
 
 def with_mount(strokes: np.ndarray, forces: np.ndarray, mount_stiffness: float) -> np.ndarray:

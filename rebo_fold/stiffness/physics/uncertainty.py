@@ -6,13 +6,14 @@
   correction is larger than the distance to the limit it corrects (8 % at 45
   deg for the 14 % correction there, docs/physics.md).
 * **calibration**: the spread of K that the fitted constants' covariance
-  gives at the law points, interpolated in the cone angle.  Calibration v1
+  gives at the law points, interpolated in the cone angle, for the numbers a
+  calibration covers (``calibration_share``).  Calibration v1
   (``calibration.uncertainty``, packaged with the fit: 11 % at 45 deg to 37 %
-  at 20 deg, since the model misses the law by that much) for the packaged
-  sheet and sheets that carry its crease constants; calibration v2's worked
-  sheet (``calibration.worked_uncertainty``: 3-6.5 %, its modulus factor and
-  a profile over the searched yields) for that sheet.  A lab's own sheet
-  (``rebo calibrate``) has its own standard errors and none is assumed here.
+  at 20 deg, since the model misses the law by that much) for sheets that
+  carry its crease constants, a lab's calibrated sheet included (its own
+  standard errors of E and the ends are in its file, not here); calibration
+  v2's worked sheet (``calibration.worked_uncertainty``: 3-6.5 %, its modulus
+  factor and a profile over the searched yields) for its second loadings.
 * **model**: what a fit's covariance cannot see, sized from the measured
   specimen scatter: the paper's two 35 deg single springs, 540 and 700 N/m,
   are 13 % either side of their mean (``MODEL_SCATTER``).
@@ -84,23 +85,25 @@ def discretisation_share(result: Any) -> float | None:
     return abs(k - lv.stiffness) / lv.stiffness
 
 
-def calibration_share(sheet: Any, cone_angle: float, loading: bool = False) -> float | None:
+def calibration_share(sheet: Any, cone_angle: float, loading: int | None = None) -> float | None:
     """The packaged calibration's relative 1 sigma at ``cone_angle`` (deg, interpolated between the law
-    points, the end values beyond them), else None.  Elastic creases with calibration v1's constants: v1's.
-    Calibration v2's worked sheet (its yield, softening and fitted modulus): v2's, whole for a virtual
-    test's K (``loading``: the yield shapes the record), its modulus factor's alone for the tangent at rest
-    (elastic there, whatever the yield)."""
+    points, the end values beyond them) for a tangent at rest (``loading`` None) or a virtual test's record
+    of that loading; None where no calibration covers the number.  Calibration v1's crease description
+    (any modulus, so a lab's sheet too): v1's for the tangent, whatever the yield (elastic at rest), and
+    for the records of elastic creases (borrowed: v1 was fitted to the tangent).  Calibration v2's worked
+    sheet: v2's for the records of its second and later loadings, the ones it was fitted to; None for its
+    tangent and first loading, which v2 never met (4-5x the law)."""
     from .calibration import has_v1_creases, is_worked_v2, load_uncertainty, load_worked_uncertainty
 
     if not has_v1_creases(sheet):
         return None
-    if sheet.crease_yield_deg <= 0:
-        found = load_uncertainty()
-        return _at(found["relative_sigma_at_law_points"], cone_angle) if found else None
-    v2 = load_worked_uncertainty()
-    if v2 is None or not is_worked_v2(sheet):
-        return None
-    return _at(v2["relative_sigma_at_law_points"], cone_angle) if loading else v2["relative_sigma_modulus_factor"]
+    if is_worked_v2(sheet):
+        v2 = load_worked_uncertainty()
+        return _at(v2["relative_sigma_at_law_points"], cone_angle) if v2 and loading and loading >= 2 else None
+    if loading is not None and sheet.crease_yield_deg > 0:
+        return None                            # a record of creases that yield, of constants nobody fitted
+    found = load_uncertainty()
+    return _at(found["relative_sigma_at_law_points"], cone_angle) if found else None
 
 
 def _at(table: dict[str, float], cone_angle: float) -> float:
@@ -116,13 +119,13 @@ def interval(result: Any) -> KInterval:
                      calibration=calibration_share(result.sheet, result.spec.cone_angle), model=MODEL_SCATTER)
 
 
-def record_interval(stiffness: float, results: list[Any]) -> KInterval:
-    """The interval of a virtual test's K (N/m): each layer's record is scaled to its converged K
-    (``results``, ``PhysicsResult``s), so their discretisation carries over; the calibration is that of a
-    loading (``calibration_share(..., loading=True)``).  The path level's error in the record's shape is
-    not in it (``RECORD_NOTE``)."""
+def record_interval(stiffness: float, results: list[Any], cycle: int = 1) -> KInterval:
+    """The interval of a virtual test's K (N/m) recording loading ``cycle``: each layer's record is scaled to
+    its converged K (``results``, ``PhysicsResult``s), so their discretisation carries over; the calibration
+    is that of the loading (``calibration_share(..., loading=cycle)``).  The path level's error in the
+    record's shape is not in it (``RECORD_NOTE``)."""
     layers = [KInterval(stiffness=r.stiffness, discretisation=discretisation_share(r),
-                        calibration=calibration_share(r.sheet, r.spec.cone_angle, loading=True), model=MODEL_SCATTER)
+                        calibration=calibration_share(r.sheet, r.spec.cone_angle, loading=cycle), model=MODEL_SCATTER)
               for r in results]
     return replace(combined(layers), stiffness=stiffness)
 
