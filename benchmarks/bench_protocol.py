@@ -2,8 +2,8 @@
 
 Run: python benchmarks/bench_protocol.py
 Goals (issue 18): the 8-layer virtual test under 1 minute at the coarse level and under 10 minutes at a finer
-one; the chain of one-layer units against a full three-layer path; `rebo calibrate` on three tests; the
-rest state of relaxed creases and the cycles of worked ones.
+one; the chain of one-layer units against a full three-layer path; `rebo calibrate` on three tests (and its
+yield fit on three second loadings); the rest state of relaxed creases and the cycles of worked ones.
 """
 
 from __future__ import annotations
@@ -92,7 +92,34 @@ def main() -> None:
         rows.append(("rebo calibrate, 3 synthetic tests (examples/lab_tests)", t, None,
                      f"factor {cal['modulus_factor']:.3f} (made with 1.25), ends {cal['end_compliance_mm_per_N']:.3f} "
                      f"mm/N (0.5)"))
+    rows.append(worked_kit_row(worked))
     print_goal_table(rows, digits=1)
+
+
+def worked_kit_row(worked) -> tuple:
+    """`rebo calibrate --fit modulus,yield --cycle 2` on three synthetic second loadings (45 deg x 2 and 4
+    layers, 30 deg x 2; made with factor 1.3 and a 20 deg yield), grid 10/20/30, from cold caches."""
+    import tempfile
+
+    from rebo_fold import jobs
+    from rebo_fold.pattern.spec import ReboSpec
+    from rebo_fold.stiffness.physics.lab import synthetic_record
+
+    with tempfile.TemporaryDirectory() as folder:
+        files = []
+        for beta, n in ((45.0, 2), (45.0, 4), (30.0, 2)):
+            spec = ReboSpec(n_layers=n, cone_angle=beta, tuck=6.0)
+            x, f = synthetic_record(spec, 1.3, 0.0, base=worked.replace(crease_yield_deg=20.0), cycle=2)
+            path = Path(folder) / f"b{beta:g}n{n}.csv"
+            path.write_text("".join(f"{a:.5f},{b:.5f}\n" for a, b in zip(x, f)))
+            path.with_suffix(".toml").write_text(f"[spring]\ncone_angle = {beta}\ntuck = 6.0\nn_layers = {n}\n")
+            files.append(path)
+        unit_path.cache_clear()
+        t, res = timed(lambda: jobs.calibrate(files, fit="modulus,yield", cycle=2, yields="10,20,30"), repeat=1)
+    cal = res.report["calibration"]
+    return ("rebo calibrate --fit modulus,yield --cycle 2, 3 tests, 3 yields", t, None,
+            f"yield {cal['crease_yield_deg']:g} deg +- {cal['crease_yield_deg_se']:.1f} (made with 20), factor "
+            f"{cal['modulus_factor']:.3f} (1.3)")
 
 
 if __name__ == "__main__":
