@@ -16,24 +16,25 @@ KIT_LAYERS = (2, 4, 8)            # ... and three layer counts: the ends are the
 KIT_SPEC: dict[str, Any] = dict(n_sides=6, layer_height=10.0, base_side=20.0, tuck=6.0)   # the paper's specimens
 
 
+def _words(text: Any) -> list[Any]:
+    """A comma list's words, stripped (a sequence's items likewise; one value as a list of it); the kernel
+    checks them (``lab.check_fit``, ``lab.check_yields``, which name the option)."""
+    items = text.split(",") if isinstance(text, str) else list(text) if isinstance(text, (list, tuple)) else [text]
+    out = []
+    for item in items:
+        if isinstance(item, str):
+            item = item.strip()
+            if not item:                       # "10,,20": an empty word says nothing
+                continue
+        out.append(item)
+    return out
+
+
 def _fit_list(text: str | Sequence[str]) -> tuple[str, ...]:
     """``--fit``'s comma list, checked by the kernel (``lab.check_fit``)."""
     from ..stiffness.physics.lab import check_fit
 
-    return check_fit(tuple(s.strip() for s in (text.split(",") if isinstance(text, str) else text) if s.strip()))
-
-
-def _numbers(text: str | Sequence[float]) -> list[Any]:
-    """``--yields``' comma list (its numbers checked by the kernel, ``lab.check_yields``)."""
-    if not isinstance(text, str):
-        return list(text) if isinstance(text, (list, tuple)) else [text]
-    out: list[Any] = []
-    for word in (w.strip() for w in text.split(",") if w.strip()):
-        try:
-            out.append(float(word))
-        except ValueError:
-            out.append(word)
-    return out
+    return check_fit(tuple(_words(text)))
 
 
 def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[str] = "modulus,ends",
@@ -57,7 +58,7 @@ def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[st
     cycle = whole(cycle, "cycle", 1, MAX_CYCLE, example=2)
     if yields is not None and "yield" not in fits:
         raise SpecError("yields", "is the grid of a fitted crease yield", "fit = modulus,yield")
-    grid = check_yields(YIELDS if yields is None else _numbers(yields))
+    grid = check_yields(YIELDS if yields is None else _words(yields))
     cal = fit_sheet(tests, sheet, fit=fits, level=level, name=name or "lab-calibrated", progress=progress,
                     cycle=cycle, yields=grid)
     report = {"units": {**STIFFNESS_UNITS, "end_compliance": "mm/N", "E": "MPa"}, "calibration": cal.to_dict(),

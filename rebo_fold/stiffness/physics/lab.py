@@ -286,9 +286,10 @@ def enough_tests(n: int, fit: tuple[str, ...], cone_angles: Any = (), conditions
                         "specimens of a second cone angle (e.g. 30 and 45 deg), or --fit without yield")
 
 
-def identifiable(k_body: np.ndarray, fit: tuple[str, ...], cone_angles: Any = ()) -> None:
-    """Refuse data that cannot identify the constants asked for, saying what to add."""
-    enough_tests(len(k_body), fit, cone_angles)
+def identifiable(k_body: np.ndarray, fit: tuple[str, ...]) -> None:
+    """Refuse data whose model K cannot identify the modulus and ends asked for (``enough_tests`` checks
+    the counts and, for the yield, the cone angles), saying what to add."""
+    enough_tests(len(k_body), fit)
     if "ends" in fit:
         spread = float(k_body.max() / k_body.min())
         if spread < MIN_SPREAD:
@@ -374,6 +375,7 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
         raise SpecError("fit", "yield: the base sheet's creases keep their whole stiffness past yield "
                         "(crease_softening = 1), so the yield changes nothing to fit", "crease_softening = 0.1")
     grid = check_yields(yields) if "yield" in fit else (None,)
+    elastic = tuple(f for f in fit if f != "yield")          # fitted at each yield of the grid
     profile: list[_GridFit] = []
     for y in grid:
         sheet = base if y is None else base.replace(crease_yield_deg=y)
@@ -381,9 +383,8 @@ def calibrate(tests: list[LabTest], base: Any = None, *, fit: tuple[str, ...] = 
             progress(f"crease yield {y:g} deg")
         records, travels = _virtual_tests(tests, sheet, level, cycle, progress)
         kb = np.array([predicted(r, tr, 1.0, 0.0) for r, tr in zip(records, travels)])
-        identifiable(kb, fit, angles)
-        profile.append(_fit_elastic(y, sheet, kb, records, travels, km, tuple(f for f in fit if f != "yield"),
-                                    searched=int("yield" in fit)))
+        identifiable(kb, elastic)
+        profile.append(_fit_elastic(y, sheet, kb, records, travels, km, elastic, searched=len(fit) - len(elastic)))
     best = min(profile, key=lambda g: g.ssr)
     y, sheet, kb, k_pred = best.yield_deg, best.sheet, best.k_body, best.k_pred
     s, se_s, c, se_c, fitted, notes = best.s, best.se_s, best.c, best.se_c, best.fitted, list(best.notes)
