@@ -2,21 +2,31 @@
 
 A half-layer's nodes may not come closer than one sheet thickness t to the
 mid-surface of the half-layers above and below it (two half-thicknesses).
-Each node is tested against the nearest faces of each neighbour (a k-d tree
-of the current face centroids), projected onto the face plane, and, where
-the projection falls on the face and the gap g = distance - t is negative,
-pushed out with the energy 1/2 k g^2 -- the reaction spread over the face's
-corners by the projection's barycentric weights.  k is the through-thickness
-stiffness of the compacted stack, ``STACK_MODULUS_MPA`` x the node's share of
-the sheet area / t, the modulus the stack model of ``stiffness.curve`` uses
-for the solid.  The side of each face a node must stay on is the side of that
-face's plane it is on at rest (plies never pass through each other).
-Nodes closer to a neighbour at rest than ``EXCLUDE`` thicknesses or half an
-element (along their shared crease) are never tested: that closeness is the
-fold itself, whose rounded crease keeps the plies apart there.
+Each node is tested against every face of each neighbour that may be closer
+than t (a k-d tree of the current face centroids): its distance to each face is the distance to
+the face's closest point (on the face, or on its nearest edge past it), so the
+distance does not jump where a node slides over a face's edge.  Every face
+closer than t pushes the node out (in a fold's groove two faces do), along
+the direction from the closest point, with the penalty of the gap g = distance
+- t < 0: its stiffness rises from 0 to k over ``ONSET`` thicknesses, then
+stays k, so neither force nor tangent jumps as a node touches.  The reaction
+goes to the face's corners by the closest point's barycentric weights (the
+energy's exact gradient).  k is the through-thickness stiffness of the
+compacted stack, ``STACK_MODULUS_MPA`` x the node's share of the sheet area /
+t, the modulus the stack model of ``stiffness.curve`` uses for the solid.
+The distance is unsigned: to pass through a ply a node would have to cross
+the penalty's whole band of t, some k t = thousands of N per node, where the
+springs carry tens, so no side needs keeping (a side taken at rest was wrong
+for faces that turn towards a node from their other side as the fold closes).
+Nodes closer to a neighbour at rest than
+``EXCLUDE`` thicknesses or half an element (along their shared crease) are
+never tested: that closeness is the fold itself, whose rounded crease keeps
+the plies apart there.
 
-The tangent is k n n^T on the node and the face corners (the change of the
-normal is left out: Newton converges a little slower, the forces are exact).
+The tangent of each node-face pair is the derivative of its forces on its four
+points, by central differences of the exact forces (the normal turning with
+the face included): Newton and the arc-length corrector converge quadratically
+while plies touch, where the path is close to a limit point.
 """
 
 from __future__ import annotations
@@ -27,9 +37,52 @@ from scipy.spatial import cKDTree
 from ..curve import STACK_MODULUS_MPA
 from .mesh import ShellMesh
 
-NEAREST = 4            # faces tested per node and neighbour
+NEAREST = 4            # faces each node is tested against at rest (which nodes are on a crease)
 EXCLUDE = 3.0          # thicknesses: nodes this close to a neighbour at rest are on its crease
-INSIDE = 1e-6          # barycentric slack of "the projection is on the face"
+INSIDE = 1e-6          # barycentric slack of "the projection is on the face" (the exclusion at rest)
+ONSET = 0.5            # thicknesses over which the penalty's stiffness rises from 0 to k
+STEP = 1e-6            # mm: the central differences of a pair's tangent
+
+
+def closest(pt: np.ndarray, q: np.ndarray):
+    """Points ``pt`` (..., 3) against triangles ``q`` (..., 3, 3): the signed distance to the plane, the
+    closest point of the triangle as barycentric weights, the distance to it, the unit vector from it to
+    the point, and whether the plane's foot is on the face within ``INSIDE``."""
+    e1, e2 = q[..., 1, :] - q[..., 0, :], q[..., 2, :] - q[..., 0, :]
+    nrm = np.cross(e1, e2)
+    nrm /= np.linalg.norm(nrm, axis=-1, keepdims=True)
+    d = pt - q[..., 0, :]
+    signed = np.einsum("...i,...i->...", d, nrm)
+    foot = d - signed[..., None] * nrm
+    d00, d01, d11 = (np.einsum("...i,...i->...", a, b) for a, b in ((e1, e1), (e1, e2), (e2, e2)))
+    d20, d21 = np.einsum("...i,...i->...", foot, e1), np.einsum("...i,...i->...", foot, e2)
+    den = d00 * d11 - d01 ** 2
+    v = (d11 * d20 - d01 * d21) / den
+    w = (d00 * d21 - d01 * d20) / den
+    bary = np.stack([1.0 - v - w, v, w], axis=-1)
+    inside = np.all(bary >= -INSIDE, axis=-1)
+    on_face = np.all(bary >= 0, axis=-1)
+    # off the face, the closest point is on the nearest edge
+    best = np.full(signed.shape, np.inf)
+    edge_bary = np.zeros_like(bary)
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        ab = q[..., b, :] - q[..., a, :]
+        s = np.clip(np.einsum("...i,...i->...", pt - q[..., a, :], ab) / np.einsum("...i,...i->...", ab, ab),
+                    0.0, 1.0)
+        off = pt - (q[..., a, :] + s[..., None] * ab)
+        dist2 = np.einsum("...i,...i->...", off, off)
+        nearer = dist2 < best
+        best = np.where(nearer, dist2, best)
+        wts = np.zeros_like(bary)
+        wts[..., a], wts[..., b] = 1.0 - s, s
+        edge_bary = np.where(nearer[..., None], wts, edge_bary)
+    bary = np.where(on_face[..., None], bary, edge_bary)
+    off = pt - np.einsum("...c,...ci->...i", bary, q)
+    dist = np.where(on_face, np.abs(signed), np.sqrt(np.einsum("...i,...i->...", off, off)))
+    along_normal = on_face | (dist == 0)
+    unit = np.where(along_normal[..., None], np.where(signed < 0, -1.0, 1.0)[..., None] * nrm,
+                    off / np.where(dist > 0, dist, 1.0)[..., None])
+    return signed, bary, dist, unit, inside
 
 
 class PlyContact:
@@ -46,100 +99,87 @@ class PlyContact:
         self.k = modulus_MPa * node_area / self.t                       # N/mm per node
         self.n_bands = 2 * mesh.spec.n_layers
         self.active = 0
-        # the candidates: (node, neighbour band) and each node's side of every neighbour face at rest;
-        # nodes along the shared crease excluded
-        self.candidates: list[tuple[np.ndarray, int, np.ndarray]] = []
+        # the candidates: (node, neighbour band), nodes along the shared crease excluded
+        self.candidates: list[tuple[np.ndarray, int]] = []
         for b in range(self.n_bands):
             nodes = np.flatnonzero(self.node_band == b)
             for nb in (b - 1, b + 1):
-                if not 0 <= nb < self.n_bands:
-                    continue
-                tris = np.flatnonzero(self.tri_band == nb)
-                keep = self._nearest(mesh.xyz, nodes, tris) > max(EXCLUDE * self.t, 0.5 * mesh.row_height)
-                p = mesh.xyz[mesh.tri[tris]]
-                nrm = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-                nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
-                d = mesh.xyz[nodes[keep]][:, None, :] - p[None, :, 0]
-                side = np.where(np.einsum("nfi,fi->nf", d, nrm) >= 0, 1, -1).astype(np.int8)
-                self.candidates.append((nodes[keep], nb, side))
+                if 0 <= nb < self.n_bands:
+                    tris = np.flatnonzero(self.tri_band == nb)
+                    keep = self._nearest(mesh.xyz, nodes, tris) > max(EXCLUDE * self.t, 0.5 * mesh.row_height)
+                    self.candidates.append((nodes[keep], nb))
 
-    def _project(self, x: np.ndarray, nodes: np.ndarray, tris: np.ndarray):
-        """For each node the NEAREST faces of ``tris``: signed distance, normal, barycentric weights."""
+    def _within(self, x: np.ndarray, nodes: np.ndarray, tris: np.ndarray) -> np.ndarray:
+        """(node, corner, corner, corner) of every node and face of ``tris`` closer than t: each face within
+        t + its circumradius of a node by centroid is tested, so no face closer than t is ever left out (a
+        face entering or leaving a fixed number of nearest ones would make the force jump)."""
         tri = self.mesh.tri[tris]
         p = x[tri]
         centre = p.mean(axis=1)
-        k = min(NEAREST, len(tris))
-        _, idx = cKDTree(centre).query(x[nodes], k=k)
-        idx = idx.reshape(len(nodes), k)
-        self._last_idx = idx
-        q = p[idx]                                                      # (n, k, 3, 3)
-        e1, e2 = q[:, :, 1] - q[:, :, 0], q[:, :, 2] - q[:, :, 0]
-        nrm = np.cross(e1, e2)
-        nrm /= np.linalg.norm(nrm, axis=2, keepdims=True)
-        d = x[nodes][:, None, :] - q[:, :, 0]
-        signed = np.einsum("nki,nki->nk", d, nrm)
-        foot = d - signed[..., None] * nrm
-        # barycentric coordinates of the foot in each face
-        d00, d01, d11 = (np.einsum("nki,nki->nk", a, b) for a, b in ((e1, e1), (e1, e2), (e2, e2)))
-        d20, d21 = np.einsum("nki,nki->nk", foot, e1), np.einsum("nki,nki->nk", foot, e2)
-        den = d00 * d11 - d01 ** 2
-        v = (d11 * d20 - d01 * d21) / den
-        w = (d00 * d21 - d01 * d20) / den
-        bary = np.stack([1.0 - v - w, v, w], axis=-1)
-        inside = np.all(bary >= -INSIDE, axis=-1)
-        return signed, nrm, bary, inside, tri[idx]
+        reach = float(np.linalg.norm(p - centre[:, None], axis=2).max())
+        near = cKDTree(centre).query_ball_point(x[nodes], r=self.t + reach)
+        counts = np.fromiter((len(n) for n in near), dtype=int, count=len(near))
+        if not counts.sum():
+            return np.zeros((0, 4), dtype=int)
+        node = np.repeat(nodes, counts)
+        face = np.concatenate([np.asarray(n, dtype=int) for n in near])
+        dist = closest(x[node], p[face])[2]
+        hit = dist < self.t
+        return np.column_stack([node[hit], tri[face[hit]]])
 
     def _nearest(self, x: np.ndarray, nodes: np.ndarray, tris: np.ndarray) -> np.ndarray:
-        """Each node's distance to the nearest face it projects onto (inf if none)."""
-        signed, _, _, inside, _ = self._project(x, nodes, tris)[:5]
+        """Each node's distance to the nearest of its NEAREST faces (by centroid) it projects onto (inf if
+        none)."""
+        p = x[self.mesh.tri[tris]]
+        _, idx = cKDTree(p.mean(axis=1)).query(x[nodes], k=min(NEAREST, len(tris)))
+        signed, _, _, _, inside = closest(x[nodes][:, None, :], p[idx.reshape(len(nodes), -1)])
         return np.where(inside, np.abs(signed), np.inf).min(axis=1)
+
+    def _penalty(self, g: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The penalty's force and stiffness at gap g: 0 for g >= 0, -k g^2 / 2d over the onset d, then
+        k (g + d/2)."""
+        d = ONSET * self.t
+        ramp = g > -d
+        force = np.where(ramp, -k * g * g / (2.0 * d), k * (g + 0.5 * d))
+        stiffness = np.where(ramp, -k * g / d, k)
+        return np.where(g < 0, force, 0.0), np.where(g < 0, stiffness, 0.0)
+
+    def _pair_forces(self, P: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """The forces (..., 4, 3) of node-face pairs on their node and the face's corners, P (..., 4, 3)."""
+        _, bary, dist, unit, _ = closest(P[..., 0, :], P[..., 1:, :])
+        fn = self._penalty(dist - self.t, k)[0][..., None] * unit        # the energy's gradient on the node
+        return np.concatenate([fn[..., None, :], -bary[..., :, None] * fn[..., None, :]], axis=-2)
+
+    def _pair_tangents(self, P: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """d(forces)/d(P) of each pair, (m, 12, 12), by central differences, symmetrised."""
+        m = len(P)
+        h = STEP * np.eye(12).reshape(12, 4, 3)
+        both = np.concatenate([P[:, None] + h[None], P[:, None] - h[None]], axis=1)         # (m, 24, 4, 3)
+        f = self._pair_forces(both, k[:, None]).reshape(m, 2, 12, 12)
+        J = (f[:, 0] - f[:, 1]) / (2.0 * STEP)                      # J[m, b, a] = d f_a / d P_b
+        return 0.5 * (J + J.transpose(0, 2, 1))
 
     def forces(self, x: np.ndarray, tangent: bool = True):
         """Contact force (6N,) and the tangent's COO entries (values, rows, columns)."""
         f = np.zeros(6 * self.mesh.n_nodes)
-        vals, rows, cols = [], [], []
-        active = 0
-        for nodes, nb, side in self.candidates:
-            if not len(nodes):
-                continue
-            tris = np.flatnonzero(self.tri_band == nb)
-            signed, nrm, bary, inside, corners = self._project(x, nodes, tris)
-            face_side = np.take_along_axis(side, self._last_idx, axis=1).astype(float)     # (n, k)
-            gap = face_side * signed - self.t                          # < 0: closer than a sheet
-            hit = inside & (gap < 0)
-            # one face per node: the deepest
-            depth = np.where(hit, gap, 0.0)
-            j = np.argmin(depth, axis=1)
-            rows_ = np.flatnonzero(depth[np.arange(len(nodes)), j] < 0)
-            if not len(rows_):
-                continue
-            jj = j[rows_]
-            g = gap[rows_, jj]
-            nvec = face_side[rows_, jj][:, None] * nrm[rows_, jj]       # pushes the node out, to its side
-            kk = self.k[nodes[rows_]]
-            wts = bary[rows_, jj]                                       # (m, 3)
-            cn = corners[rows_, jj]                                     # (m, 3)
-            active += len(rows_)
-            # the energy 1/2 k g^2; its gradient on the node is k g n (g < 0: it pushes the node out)
-            fn = (kk * g)[:, None] * nvec
-            np.add.at(f, (6 * nodes[rows_][:, None] + np.arange(3)).ravel(), fn.ravel())
-            for c in range(3):
-                np.add.at(f, (6 * cn[:, c][:, None] + np.arange(3)).ravel(), (-wts[:, c:c + 1] * fn).ravel())
-            if tangent:
-                # dofs of the 4 points, coefficients (1, -w1, -w2, -w3) along n
-                pts = np.column_stack([nodes[rows_], cn])                               # (m, 4)
-                coef = np.column_stack([np.ones(len(rows_)), -wts])                     # (m, 4)
-                nn = np.einsum("mi,mj->mij", nvec, nvec) * kk[:, None, None]             # (m, 3, 3)
-                blk = np.einsum("ma,mb,mij->mabij", coef, coef, nn)                      # (m, 4, 4, 3, 3)
-                r = (6 * pts[:, :, None, None, None] + np.arange(3)[None, None, None, :, None])
-                c_ = (6 * pts[:, None, :, None, None] + np.arange(3)[None, None, None, None, :])
-                r = np.broadcast_to(r, blk.shape)
-                c_ = np.broadcast_to(c_, blk.shape)
-                vals.append(blk.ravel())
-                rows.append(r.ravel())
-                cols.append(c_.ravel())
-        self.active = active
-        if vals:
-            return f, (np.concatenate(vals), np.concatenate(rows), np.concatenate(cols))
+        pts, ks = [], []
+        for nodes, nb in self.candidates:
+            if len(nodes):
+                pairs = self._within(x, nodes, np.flatnonzero(self.tri_band == nb))
+                pts.append(pairs)
+                ks.append(self.k[pairs[:, 0]])
+        points = np.concatenate(pts) if pts else np.zeros((0, 4), dtype=int)
+        self.active = len(np.unique(points[:, 0]))
         empty = np.zeros(0)
-        return f, (empty, empty.astype(int), empty.astype(int))
+        if not len(points):
+            return f, (empty, empty.astype(int), empty.astype(int))
+        k_ = np.concatenate(ks)
+        P = x[points]                                               # (m, 4, 3)
+        dofs = (6 * points[:, :, None] + np.arange(3)).reshape(-1, 12)
+        np.add.at(f, dofs.ravel(), self._pair_forces(P, k_).ravel())
+        if not tangent:
+            return f, (empty, empty.astype(int), empty.astype(int))
+        J = self._pair_tangents(P, k_)
+        rows_ = np.broadcast_to(dofs[:, :, None], J.shape)
+        cols_ = np.broadcast_to(dofs[:, None, :], J.shape)
+        return f, (J.ravel(), rows_.ravel(), cols_.ravel())
