@@ -109,6 +109,49 @@ def test_ply_contact_makes_the_solid_rise():
     assert without.points[-1].force < last.force
 
 
+def test_a_snap_lands_on_the_stable_equilibrium_at_its_stroke():
+    """The snap's solver, started from the tangent's prediction 0.5 mm ahead of a converged stroke before
+    the limit point, lands on the one stable equilibrium there: displacement control's, to its tolerance."""
+    from rebo_fold.stiffness.physics.nonlinear import RTOL, path_solver
+
+    solver = path_solver(LAYER45, 1, SHEET, contact=True)
+    plain = solver.solve(2.5, steps=10)
+    x, R, _, K, lu, k0 = solver._at_rest(2.5)
+    scale = abs(k0) * 2.5
+    for s in np.arange(1, 9) * 0.25:
+        ok, state = solver._newton(x, R, K, lu, 0.25, scale)
+        assert ok
+        x, R, _, K, lu, _ = solver._accept(state, s)
+    ok, state = solver._jump(x, R, K, lu, 0.5, scale)
+    assert ok
+    _, _, f, K1, _ = state
+    assert plain.points[-1].stroke == pytest.approx(2.5)
+    assert float(solver.stroke_dir @ f) == pytest.approx(plain.points[-1].force, rel=1e-5)
+    assert solver._factor(K1)[2] == 0 and np.abs(f[solver.free]).max() <= RTOL * scale
+
+
+def test_a_layer_that_snaps_back_is_recorded_through_its_snaps_to_solid():
+    """The 25 deg specimen's layer (level 1): displacement control alone stops where its path turns back in
+    stroke (7.74 mm, its plies sliding into contact); with the snaps it reaches solid, each snap a drop of
+    the force at one step of stroke onto a stable branch (no negative pivot)."""
+    from rebo_fold.stiffness.physics.nonlinear import path_solver
+
+    layer = calibration.specimen(25.0).replace(n_layers=1)
+    curve = path_solver(layer, 1, SHEET, contact=True).solve(8.8, strict=False, steps=40, first_step=8.8e-3,
+                                                             jumps=True)
+    assert curve.stopped == "" and curve.reached == pytest.approx(8.8)
+    assert len(curve.jumps) >= 1 and 7.0 < curve.jumps[0] < 8.5
+    strokes = [p.stroke for p in curve.points]
+    drops = []
+    for at in curve.jumps:
+        i = strokes.index(at)
+        before, after = curve.points[i - 1], curve.points[i]
+        assert after.stroke - before.stroke < 1e-3 and after.force < before.force and after.negative_pivots == 0
+        drops.append(before.force - after.force)
+    assert drops[0] > 1.0                  # the first snap: from 23.8 to 19.6 N at 7.74 mm
+    assert curve.to_dict()["snaps_at_stroke_mm"] == list(curve.jumps)
+
+
 def test_a_stroke_past_a_snap_is_one_error_naming_the_last_converged_stroke(monkeypatch):
     from rebo_fold.stiffness.physics import nonlinear
 

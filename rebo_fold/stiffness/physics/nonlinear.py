@@ -6,7 +6,10 @@ the equilibrium of the corotational shell and crease springs
 (``corotational``) is found by Newton's method from a tangent predictor.
 Steps grow after easy steps and are cut after failed ones; a stroke that
 cannot be reached after ``MAX_CUTS`` cuts stops the solve with a
-``SolveError`` naming the step and the last converged stroke.
+``SolveError`` naming the step and the last converged stroke, or, with
+``jumps``, is where the layer snaps as a test machine records it: to the
+stable equilibrium it falls into at the next stroke (``PathSolver._jump``),
+from which the path goes on.
 
 Reported per converged stroke: the plate force F (N), the tangent dF/ds
 (N/m, from the condensed tangent) and the number of negative pivots of the
@@ -48,6 +51,8 @@ MAX_ITERATIONS = 14
 MAX_CUTS = 6
 MAX_STEPS = 400
 RTOL = 1e-7                  # residual / the force scale K0 * stroke of the solve
+JUMP_ITERATIONS = 400        # of a snap's shifted Newton (``PathSolver._jump``)
+JUMP_MOVE = 0.2              # mm (or rad): the largest move of a DOF in one of its iterations
 
 
 @dataclass(frozen=True)
@@ -75,6 +80,7 @@ class NonlinearCurve:
     xyz: np.ndarray | None = field(default=None, repr=False)    # node positions at the last converged stroke
     rest_change: float = 0.0                 # mm: the rest length minus the designed one (relaxed creases)
     designed_stiffness: float | None = None  # N/m: the tangent of the stress-free folded state, when not at rest
+    jumps: tuple[float, ...] = ()            # mm: strokes where the layer snapped to another stable branch
 
     @property
     def strokes(self) -> np.ndarray:
@@ -119,7 +125,7 @@ class NonlinearCurve:
                 "limit_point": None if self.limit_point is None else
                 {"stroke_mm": self.limit_point[0], "force_N": self.limit_point[1]},
                 "target_stroke_mm": self.target, "reached_stroke_mm": self.reached, "stopped": self.stopped,
-                "rest_length_change_mm": self.rest_change,
+                "rest_length_change_mm": self.rest_change, "snaps_at_stroke_mm": list(self.jumps),
                 "designed_state_stiffness_N_per_m": self.designed_stiffness,
                 "mesh": self.mesh, "seconds": self.seconds}
 
@@ -201,7 +207,11 @@ class PathSolver:
         return x + d[:, :3], np.einsum("nij,njk->nik", exp_map(d[:, 3:]), R)
 
     def _factor(self, K: sp.csr_matrix):
-        Kff = K[self.free][:, self.free].tocsc()
+        return self._factor_ff(K[self.free][:, self.free])
+
+    @staticmethod
+    def _factor_ff(Kff: sp.spmatrix):
+        Kff = Kff.tocsc()
         lu = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
         negative = int(np.sum(lu.U.diagonal() < 0))      # Sylvester: symmetric elimination, no pivoting
         return Kff, lu, negative
@@ -248,10 +258,12 @@ class PathSolver:
         return rest.change, self._reaction_tangent(K, lu) * 1000.0
 
     def solve(self, stroke: float, steps: int = 20, progress=None, max_seconds: float | None = None,
-              strict: bool = True, first_step: float | None = None) -> NonlinearCurve:
+              strict: bool = True, first_step: float | None = None, jumps: bool = False) -> NonlinearCurve:
         """Follow the path to ``stroke`` mm in about ``steps`` steps (grown and cut as needed).  A stroke that
         cannot be reached (past a snap-back the path turns back in the stroke itself, which displacement
-        control cannot follow) raises ``SolveError`` (``strict``) or ends the path there, saying why.
+        control cannot follow) raises ``SolveError`` (``strict``) or ends the path there, saying why; with
+        ``jumps`` the solve does what a test machine does there instead: the layer snaps, at the next stroke,
+        to the stable equilibrium it falls into (``_jump``), and the path goes on from it.
         ``first_step`` (mm) starts with a smaller step, so the record's first secant is the tangent at rest."""
         t0 = time.perf_counter()
         x, R, _, K, lu, k0 = self._at_rest(stroke)
@@ -265,12 +277,18 @@ class PathSolver:
         stopped = ""
         cuts = 0
         steps_taken = 0
+        jumped: list[float] = []
         while s < stroke - 1e-12 and steps_taken < MAX_STEPS:
             if max_seconds is not None and time.perf_counter() - t0 > max_seconds:
                 stopped = f"time budget of {max_seconds:g} s spent at {s:.3f} mm"
                 break
             step = min(ds, stroke - s)
             ok, state = self._newton(x, R, K, lu, step, scale)
+            if not ok and cuts >= MAX_CUTS and jumps:
+                ok, state = self._jump(x, R, K, lu, step, scale)      # the machine goes on: a snap
+                if ok:
+                    jumped.append(s + step)
+                    cuts, ds = 0, ds_max / 8.0                    # the new branch is a smooth one
             if not ok:
                 cuts += 1
                 ds = step / 2.0
@@ -300,7 +318,7 @@ class PathSolver:
         return NonlinearCurve(points=tuple(points), initial_stiffness=k0 * 1000.0, first_bifurcation=bif,
                               limit_point=limit, target=float(stroke), stopped=stopped, mesh=self.mesh_facts(),
                               seconds=time.perf_counter() - t0, xyz=x, rest_change=change,
-                              designed_stiffness=designed)
+                              designed_stiffness=designed, jumps=tuple(jumped))
 
     def solve_arc(self, stroke: float, steps: int = 40, max_steps: int = MAX_STEPS) -> NonlinearCurve:
         """Follow the path to ``stroke`` mm by arc-length continuation (``continuation.arc_length``): through
@@ -339,6 +357,47 @@ class PathSolver:
                             negative_pivots=negative, iterations=iterations,
                             contacts=self.contact.active if self.contact is not None else 0)
         return x, R, f, K, lu, point
+
+    def _jump(self, x, R, K, lu, step: float, scale: float):
+        """Where displacement control finds no equilibrium near the last one (a snap-back), the stable one the
+        layer falls into at the stroke ``step`` further.  Newton on the tangent shifted by mu D (D its
+        diagonal) with mu the least that leaves no negative pivot, so every step goes down the energy (a
+        Levenberg-Marquardt step, Nocedal & Wright ch. 4), each DOF's move capped at ``JUMP_MOVE``; mu halves
+        after each step, so near the new equilibrium the steps are Newton's.  Accepted only where the tangent
+        itself has no negative pivot (a stable equilibrium)."""
+        t = self.stroke_dir * step
+        du = t.copy()
+        du[self.free] += -lu.solve((K @ t)[self.free])
+        x1, R1 = self._update(x, R, du)
+        mu, floor = 0.0, 1e-6
+        for it in range(1, JUMP_ITERATIONS + 1):
+            f, K1 = self.internal(x1, R1)
+            r = f[self.free]
+            norm = float(np.abs(r).max())
+            if not np.isfinite(norm):
+                return False, None
+            Kff = K1[self.free][:, self.free]
+            diag = sp.diags(np.abs(Kff.diagonal()))
+            while True:
+                try:
+                    _, lu1, negative = self._factor_ff(Kff + mu * diag if mu else Kff)
+                except RuntimeError:
+                    negative = 1
+                if negative == 0:
+                    break
+                mu = max(4.0 * mu, floor)
+                if mu > 1e3:
+                    return False, None
+            floor = max(mu / 16.0, 1e-6)              # the next shift starts near this one
+            if norm <= RTOL * scale and mu == 0:
+                return True, (x1, R1, f, K1, it)
+            dq = -lu1.solve(r)
+            dq *= min(1.0, JUMP_MOVE / max(float(np.abs(dq).max()), 1e-300))
+            du = np.zeros(6 * self.n)
+            du[self.free] = dq
+            x1, R1 = self._update(x1, R1, du)
+            mu = mu / 2.0 if mu > 1e-6 else 0.0
+        return False, None
 
     def _newton(self, x, R, K, lu, step: float, scale: float):
         """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state)."""

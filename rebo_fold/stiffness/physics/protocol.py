@@ -14,9 +14,11 @@ Here:
   way one by one).  ``chain`` builds the equilibrium path with the weakest unit
   giving way first, and ``record`` keeps what displacement control records of
   it: a drop at one stroke where a unit snaps, then the next stable branch.  A
-  unit whose own path turns back in stroke (a snap-back of the unit) ends the
-  record there: following it needs arc-length continuation, not yet built, and
-  ``stopped`` says so.
+  unit's own path is what displacement control records of it: where it turns
+  back in stroke (a snap-back of the unit, as its plies slide into contact),
+  the unit snaps at the next stroke to the stable state it falls into
+  (``PathSolver.solve(jumps=True)``) and goes on from there, so the record
+  reaches solid; ``stopped`` says why it ends.
 * **The scale.** The path's mesh is coarse and the unit's end rings are held
   where the spring's inner rings are free, so each layer's record is scaled in
   force so that its tangent at rest is the model's small-strain K of the whole
@@ -343,7 +345,7 @@ def unit_path(unit, level: int, sheet, travel: float, cycle: int = 1):
         return reloaded(solver, travel, cycle, first_step=travel * FIRST_STEP)
     rest = solver.rest_state()
     target = travel + (rest.change if rest is not None else 0.0)
-    return solver.solve(target, strict=False, steps=40, first_step=target * FIRST_STEP)
+    return solver.solve(target, strict=False, steps=40, first_step=target * FIRST_STEP, jumps=True)
 
 
 def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, spread: float = STRENGTH_SPREAD,
