@@ -11,7 +11,10 @@ iterate: the "updated normal plane" of Ramm 1981):
   the previous step (so the path goes on through a turn instead of back);
 * corrector: Newton on r = 0 and the constraint (Δq/q_scale)·δq/q_scale + Δs δs
   = dl^2 - |Δ|^2 / 2-style closure, solved by bordering (two solves with Kff);
-* step control: dl grows after easy steps and halves after failed ones.
+* step control: dl grows after easy steps and halves after failed ones, and
+  after a step whose corrector converged back along the path (the arc's
+  sphere meets the path behind as well as ahead; where the path bends sharply,
+  as when plies touch, Newton may find the point behind).
 
 ``problem`` supplies the mechanics:
 
@@ -65,17 +68,18 @@ def arc_length(problem: Any, dl: float, *, q_scale: float = 1.0, s_max: float = 
         if direction is not None and float(d @ direction) < 0:
             d = -d                                         # keep going the way the path went
         ok, new = _correct(problem, state, d, step, q_scale, rtol, force_scale)
+        if ok and direction is not None and _along(new, q_scale) @ direction < 0:
+            ok = False                                     # the corrector went back along the path: a shorter arc
         if not ok:
             cuts += 1
             if cuts > MAX_CUTS:
                 return points, f"no equilibrium within an arc of {step:.3g} after {MAX_CUTS} cuts (s = {s:.6g})"
             step /= 2.0
             continue
-        state, ds_total, dq_total, (_, K, g), iters = new
+        state, ds_total, _, (_, K, g), iters = new
         lu = problem.factor(K)
         s += ds_total
-        direction = np.concatenate([dq_total / q_scale, [ds_total]])
-        direction /= np.linalg.norm(direction)
+        direction = _along(new, q_scale)
         point = ArcPoint(s=s, out=problem.record(state, lu), iterations=iters)
         points.append(point)
         cuts = max(cuts - 1, 0)
@@ -86,6 +90,13 @@ def arc_length(problem: Any, dl: float, *, q_scale: float = 1.0, s_max: float = 
         if stop is not None and stop(point):
             return points, "stopped by the caller"
     return points, f"{max_steps} steps taken"
+
+
+def _along(new, q_scale: float) -> np.ndarray:
+    """The unit direction of a converged step's increment in (q / q_scale, s)."""
+    _, ds_total, dq_total, _, _ = new
+    d = np.concatenate([dq_total / q_scale, [ds_total]])
+    return d / np.linalg.norm(d)
 
 
 def _correct(problem, state, d, step, q_scale, rtol, force_scale):
