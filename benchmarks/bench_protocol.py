@@ -24,10 +24,12 @@ def main() -> None:
     model = PhysicsModel()
     sheet = model.sheet
     rows = []
-    for level, goal in ((1, 60.0), (2, 600.0)):
+    # 45 deg: no unit snaps back; 25 deg: each unit snaps 8 times on its way to solid (nonlinear.solve(jumps))
+    for beta, level, goal in ((45.0, 1, 60.0), (45.0, 2, 600.0), (25.0, 1, 60.0)):
         unit_path.cache_clear()
-        t, vt = timed(lambda level=level: virtual_test(calibration.specimen(45.0), model, level=level), repeat=1)
-        rows.append((f"virtual test, 8-layer specimen 45 deg, level {level}", t, goal,
+        t, vt = timed(lambda beta=beta, level=level: virtual_test(calibration.specimen(beta), model, level=level),
+                      repeat=1)
+        rows.append((f"virtual test, 8-layer specimen {beta:g} deg, level {level}", t, goal,
                      f"K {vt.fit.slope:.0f} N/m over {vt.fit.fraction:.0%} (tangent {vt.model_stiffness:.0f}); "
                      f"{vt.stopped}"))
     # the chain of one-layer units against the full three-layer path, both on level 1, unscaled
