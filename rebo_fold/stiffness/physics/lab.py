@@ -70,7 +70,6 @@ from ...errors import SpecError
 MAX_BYTES = 64 * 2 ** 20          # a test export of a few hundred thousand rows
 CONTACT_SHARE = 0.01              # contact: the force first above 1 % of its maximum
 RECORD_POINTS = 300               # stroke bins of the cleaned record
-SAMPLE_MM = 0.02                  # a synthetic record's stroke between samples
 MIN_SPREAD = 1.5                  # largest / smallest K_b needed to tell the modulus from the ends
 FITS = ("modulus", "ends", "yield")
 YIELDS = (10.0, 20.0, 30.0, 40.0)     # deg: the crease yield rotations searched (calibration v2 chose 20)
@@ -345,20 +344,19 @@ def predicted(record: tuple[np.ndarray, np.ndarray], travel: float, s: float, c:
 def synthetic_record(spec, factor: float, ends: float, *, noise: float = 0.003, slack: float = 0.3, seed: int = 0,
                      level: int = 1, base: Any = None, cycle: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """What a test machine would record of ``spec`` on a sheet ``factor`` times as stiff as ``base`` with ends
-    of ``ends`` mm/N (its loading ``cycle``): the virtual test's record scaled and lengthened so, sampled every
-    ``SAMPLE_MM``, ``slack`` mm of travel before contact and Gaussian force noise of ``noise`` of the force
-    where the virtual test's Hookean stretch ends (the record goes on to solid, at many times that force; for
-    round-trip checks and examples)."""
+    of ``ends`` mm/N (its loading ``cycle``): the virtual test's record scaled and lengthened so, ``slack`` mm
+    of travel before contact and Gaussian force noise of ``noise`` of the force where the virtual test's
+    Hookean stretch ends (the record goes on to solid, at many times that force; for round-trip checks and
+    examples).  Resampling the record at a steady 0.02 mm moved its K by 1-2 % against the virtual tests'
+    own records, more than the yield's signal: the round trip then picked a 10 deg yield for 20."""
     from .model import PhysicsModel
     from .protocol import virtual_test
     from .sheet import resolve_sheet
 
     vt = virtual_test(spec, PhysicsModel(sheet=resolve_sheet(base)), level=level, force_limit=math.inf, cycle=cycle)
     x, f = as_tested(vt.strokes, vt.forces, factor, ends)
-    grid = np.append(np.arange(0.0, x[-1], SAMPLE_MM), x[-1])      # a machine samples at a steady rate
-    x, f = slack + grid, np.interp(grid, x, f)
-    x = np.concatenate([np.linspace(0.0, slack, 10, endpoint=False), x])
-    f = np.concatenate([np.zeros(10), f])
+    x = np.concatenate([np.linspace(0.0, slack, 10), slack + x[1:]])
+    f = np.concatenate([np.zeros(10), f[1:]])
     hookean = factor * float(np.interp(vt.fit.end_stroke, vt.strokes, vt.forces))
     f = f + np.random.default_rng(seed).normal(0.0, noise * hookean, len(f)) * (f > 0)
     return x, f
