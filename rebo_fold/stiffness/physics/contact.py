@@ -3,8 +3,8 @@
 A half-layer's nodes may not come closer than one sheet thickness t to the
 mid-surface of the half-layers above and below it (two half-thicknesses).
 Each node is tested against every face of each neighbour that may be closer
-than t (a k-d tree of the current face centroids): its distance to each face is the distance to
-the face's closest point (on the face, or on its nearest edge past it), so the
+than t (a k-d tree of the current face centroids): its distance to a face is
+the distance to the face's closest point (on the face, or on its nearest edge past it), so the
 distance does not jump where a node slides over a face's edge.  Every face
 closer than t pushes the node out (in a fold's groove two faces do), along
 the direction from the closest point, with the penalty of the gap g = distance
@@ -18,10 +18,9 @@ The distance is unsigned: to pass through a ply a node would have to cross
 the penalty's whole band of t, some k t = thousands of N per node, where the
 springs carry tens, so no side needs keeping (a side taken at rest was wrong
 for faces that turn towards a node from their other side as the fold closes).
-Nodes closer to a neighbour at rest than
-``EXCLUDE`` thicknesses or half an element (along their shared crease) are
-never tested: that closeness is the fold itself, whose rounded crease keeps
-the plies apart there.
+Nodes closer to a neighbour at rest than ``EXCLUDE`` thicknesses or half an
+element (along their shared crease) are never tested: that closeness is the
+fold itself, whose rounded crease keeps the plies apart there.
 
 The tangent of each node-face pair is the derivative of its forces on its four
 points, by central differences of the exact forces (the normal turning with
@@ -135,19 +134,17 @@ class PlyContact:
         signed, _, _, _, inside = closest(x[nodes][:, None, :], p[idx.reshape(len(nodes), -1)])
         return np.where(inside, np.abs(signed), np.inf).min(axis=1)
 
-    def _penalty(self, g: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The penalty's force and stiffness at gap g: 0 for g >= 0, -k g^2 / 2d over the onset d, then
-        k (g + d/2)."""
+    def _penalty(self, g: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """The penalty's force at gap g: 0 for g >= 0, -k g^2 / 2d over the onset d (its stiffness rising
+        from 0 to k), then k (g + d/2)."""
         d = ONSET * self.t
-        ramp = g > -d
-        force = np.where(ramp, -k * g * g / (2.0 * d), k * (g + 0.5 * d))
-        stiffness = np.where(ramp, -k * g / d, k)
-        return np.where(g < 0, force, 0.0), np.where(g < 0, stiffness, 0.0)
+        force = np.where(g > -d, -k * g * g / (2.0 * d), k * (g + 0.5 * d))
+        return np.where(g < 0, force, 0.0)
 
     def _pair_forces(self, P: np.ndarray, k: np.ndarray) -> np.ndarray:
         """The forces (..., 4, 3) of node-face pairs on their node and the face's corners, P (..., 4, 3)."""
         _, bary, dist, unit, _ = closest(P[..., 0, :], P[..., 1:, :])
-        fn = self._penalty(dist - self.t, k)[0][..., None] * unit        # the energy's gradient on the node
+        fn = self._penalty(dist - self.t, k)[..., None] * unit        # the energy's gradient on the node
         return np.concatenate([fn[..., None, :], -bary[..., :, None] * fn[..., None, :]], axis=-2)
 
     def _pair_tangents(self, P: np.ndarray, k: np.ndarray) -> np.ndarray:

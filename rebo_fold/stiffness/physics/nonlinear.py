@@ -358,6 +358,13 @@ class PathSolver:
                             contacts=self.contact.active if self.contact is not None else 0)
         return x, R, f, K, lu, point
 
+    def _predict(self, x, R, K, lu, step: float):
+        """The state ``step`` mm further along the tangent at (x, R): the plate moved, the free DOFs with it."""
+        t = self.stroke_dir * step
+        du = t.copy()
+        du[self.free] += -lu.solve((K @ t)[self.free])
+        return self._update(x, R, du)
+
     def _jump(self, x, R, K, lu, step: float, scale: float):
         """Where displacement control finds no equilibrium near the last one (a snap-back), the stable one the
         layer falls into at the stroke ``step`` further.  Newton on the tangent shifted by mu D (D its
@@ -365,10 +372,7 @@ class PathSolver:
         Levenberg-Marquardt step, Nocedal & Wright ch. 4), each DOF's move capped at ``JUMP_MOVE``; mu halves
         after each step, so near the new equilibrium the steps are Newton's.  Accepted only where the tangent
         itself has no negative pivot (a stable equilibrium)."""
-        t = self.stroke_dir * step
-        du = t.copy()
-        du[self.free] += -lu.solve((K @ t)[self.free])
-        x1, R1 = self._update(x, R, du)
+        x1, R1 = self._predict(x, R, K, lu, step)
         mu, floor = 0.0, 1e-6
         for it in range(1, JUMP_ITERATIONS + 1):
             f, K1 = self.internal(x1, R1)
@@ -401,10 +405,7 @@ class PathSolver:
 
     def _newton(self, x, R, K, lu, step: float, scale: float):
         """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state)."""
-        t = self.stroke_dir * step
-        du = t.copy()
-        du[self.free] += -lu.solve((K @ t)[self.free])
-        x1, R1 = self._update(x, R, du)
+        x1, R1 = self._predict(x, R, K, lu, step)
         for it in range(1, MAX_ITERATIONS + 1):
             f, K1 = self.internal(x1, R1)
             r = f[self.free]
