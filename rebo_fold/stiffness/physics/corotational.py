@@ -34,6 +34,7 @@ import numpy as np
 from . import elements as el
 
 EPS_ROT = 1e-8          # below this rotation angle the series forms are used
+BATCH = 20000           # element states per force call of fd_tangent (memory: ~10 kB each)
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -73,8 +74,8 @@ def ts_inverse(theta: np.ndarray) -> np.ndarray:
     safe = np.where(small, 1.0, th)
     half = safe / 2.0
     c = np.where(small, 1.0 / 12.0 + th ** 2 / 720.0, (1.0 - half / np.tan(half)) / safe ** 2)
-    T = skew(theta)
-    return np.eye(3) - 0.5 * T + c * (T @ T)
+    outer = theta[..., :, None] * theta[..., None, :]
+    return np.eye(3) * (1.0 - c * th ** 2) - 0.5 * skew(theta) + c * outer       # T T = theta theta^T - th^2 I
 
 
 class ElementSet:
@@ -85,35 +86,39 @@ class ElementSet:
         self.dofs = element_dofs(tri)                                                           # (E, 18)
         x0 = X[tri]
         self.R0, _xy, _ = el.frames(x0)
+        self.R0T = np.swapaxes(self.R0, -1, -2)[:, None]                                        # (E, 1, 3, 3)
         self.Xbar = np.einsum("eij,ekj->eki", self.R0, x0 - x0.mean(axis=1, keepdims=True))   # (E, 3, 3)
         self.K = K_local                                                                        # (E, 18, 18)
 
     def forces(self, xe: np.ndarray, Re: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Energy (E,) and internal force (E, 18) -- per node (f_x, moment) -- of elements with corner
-        positions ``xe`` (E, 3, 3) and corner rotations ``Re`` (E, 3, 3, 3)."""
+        """Energy (..., E) and internal force (..., E, 18) -- per node (f_x, moment) -- of elements with
+        corner positions ``xe`` (..., E, 3, 3) and corner rotations ``Re`` (..., E, 3, 3, 3); a leading
+        axis holds several states of every element (``fd_tangent``'s perturbations)."""
         R, xy, _ = el.frames(xe)
-        r = xe - xe.mean(axis=1, keepdims=True)
-        ubar = np.einsum("eij,ekj->eki", R, r) - self.Xbar                                      # (E, 3, 3)
-        Rbar = np.einsum("eij,ekjl,eml->ekim", R, Re, self.R0)                                   # R R_i R0^T
-        tbar = log_map(Rbar)                                                                     # (E, 3, 3)
-        d = np.concatenate([ubar, tbar], axis=2).reshape(len(xe), 18)
-        fl = np.einsum("eij,ej->ei", self.K, d).reshape(len(xe), 3, 6)
-        energy = 0.5 * np.einsum("ei,ei->e", d, fl.reshape(len(xe), 18))
-        G = np.einsum("eji,ekj->eki", R, fl[:, :, :3])                                           # Re^T g_u
+        r = xe - xe.mean(axis=-2, keepdims=True)
+        ubar = np.einsum("...ij,...kj->...ki", R, r) - self.Xbar                              # (..., E, 3, 3)
+        Rbar = R[..., None, :, :] @ Re @ self.R0T                                                # R R_i R0^T
+        tbar = log_map(Rbar)                                                                     # (..., E, 3, 3)
+        lead = xe.shape[:-2]
+        d = np.concatenate([ubar, tbar], axis=-1).reshape(*lead, 18)
+        fl = np.matmul(self.K, d[..., None])[..., 0]
+        energy = 0.5 * np.einsum("...i,...i->...", d, fl)
+        fl = fl.reshape(*lead, 3, 6)
+        G = np.einsum("...ji,...kj->...ki", R, fl[..., :3])                                     # Re^T g_u
         H = ts_inverse(tbar)
-        M = np.einsum("eji,ekj->eki", R, np.einsum("ekji,ekj->eki", H, fl[:, :, 3:]))           # Re^T H^T g_t
-        fx = G - G.mean(axis=1, keepdims=True)
-        V = np.cross(G, r).sum(axis=1) - M.sum(axis=1)                                           # couples the spin
-        P = np.einsum("eij,ej->ei", R, V)
-        e2, e3 = R[:, 1], R[:, 2]
-        L = np.linalg.norm(xe[:, 1] - xe[:, 0], axis=1)
-        a, b = xy[:, 2, 0], xy[:, 2, 1]
-        c12 = (-(P[:, 1] + P[:, 0] * a / b)[:, None] * e3 + P[:, 2:3] * e2) / L[:, None]
-        c13 = (P[:, 0] / b)[:, None] * e3
-        fx[:, 0] -= c12 + c13
-        fx[:, 1] += c12
-        fx[:, 2] += c13
-        return energy, np.concatenate([fx, M], axis=2).reshape(len(xe), 18)
+        M = np.einsum("...ji,...kj->...ki", R, np.einsum("...kji,...kj->...ki", H, fl[..., 3:]))  # Re^T H^T g_t
+        fx = G - G.mean(axis=-2, keepdims=True)
+        V = np.cross(G, r).sum(axis=-2) - M.sum(axis=-2)                                         # couples the spin
+        P = np.einsum("...ij,...j->...i", R, V)
+        e2, e3 = R[..., 1, :], R[..., 2, :]
+        L = np.linalg.norm(xe[..., 1, :] - xe[..., 0, :], axis=-1)
+        a, b = xy[..., 2, 0], xy[..., 2, 1]
+        c12 = (-(P[..., 1] + P[..., 0] * a / b)[..., None] * e3 + P[..., 2:3] * e2) / L[..., None]
+        c13 = (P[..., 0] / b)[..., None] * e3
+        fx[..., 0, :] -= c12 + c13
+        fx[..., 1, :] += c12
+        fx[..., 2, :] += c13
+        return energy, np.concatenate([fx, M], axis=-1).reshape(*lead, 18)
 
 
 class SpringSet:
@@ -130,30 +135,31 @@ class SpringSet:
 
     def _phi(self, xa, xb, Ra, Rb):
         r = xb - xa
-        d = np.einsum("pij,pkj,pk->pi", self.F, Ra, r)                  # F0 Ra^T r
-        theta = log_map(np.einsum("pji,pjk->pik", Ra, Rb))               # log(Ra^T Rb)
-        return r, d, theta, np.einsum("pij,pj->pi", self.F, theta) - self.rest
+        d = np.einsum("...ij,...kj,...k->...i", self.F, Ra, r)              # F0 Ra^T r
+        theta = log_map(np.einsum("...ji,...jk->...ik", Ra, Rb))             # log(Ra^T Rb)
+        return r, d, theta, np.einsum("...ij,...j->...i", self.F, theta) - self.rest
 
     def forces(self, xa: np.ndarray, xb: np.ndarray, Ra: np.ndarray, Rb: np.ndarray):
-        """Energy (P,) and force (P, 12): (f_xa, m_a, f_xb, m_b)."""
+        """Energy (..., P) and force (..., P, 12): (f_xa, m_a, f_xb, m_b); a leading axis holds several
+        states of every spring."""
         r, d, theta, phi = self._phi(xa, xb, Ra, Rb)
         push, moment = self.kt * d, self.kr * phi
-        bent = 0.5 * (push[:, 1:] * d[:, 1:]).sum(1) + 0.5 * (moment * phi).sum(1)
+        bent = 0.5 * (push[..., 1:] * d[..., 1:]).sum(-1) + 0.5 * (moment * phi).sum(-1)
         if self.law is not None:               # a crease that yields: its arc's bending modes soften (``worked``)
             keep = self.law.secant(np.maximum(self.worked, self.demand(push, d, moment, phi)))
-            push[:, 1:] *= keep[:, None]
-            moment *= keep[:, None]
+            push[..., 1:] *= keep[..., None]
+            moment *= keep[..., None]
             bent *= keep
-        energy = 0.5 * push[:, 0] * d[:, 0] + bent
-        g = np.einsum("pij,pkj,pk->pi", Ra, self.F, push)                # Ra F0^T kt d
-        h = np.einsum("pji,pj->pi", self.F, moment)                      # F0^T moment (body frame)
-        m = np.einsum("pij,pkj,pk->pi", Ra, ts_inverse(theta), h)        # Ra H^T h
-        return energy, np.concatenate([-g, np.cross(g, r) - m, g, m], axis=1)
+        energy = 0.5 * push[..., 0] * d[..., 0] + bent
+        g = np.einsum("...ij,...kj,...k->...i", Ra, self.F, push)            # Ra F0^T kt d
+        h = np.einsum("...ji,...j->...i", self.F, moment)                    # F0^T moment (body frame)
+        m = np.einsum("...ij,...kj,...k->...i", Ra, ts_inverse(theta), h)    # Ra H^T h
+        return energy, np.concatenate([-g, np.cross(g, r) - m, g, m], axis=-1)
 
     def demand(self, push, d, moment, phi) -> np.ndarray:
-        """(P,) the fold rotation (rad) that would store the elastic energy of the crease's bending modes
+        """(..., P) the fold rotation (rad) that would store the elastic energy of the crease's bending modes
         (fold, twist, the arc's opening along chord and bisector): what a worked crease remembers."""
-        bent = (push[:, 1:] * d[:, 1:]).sum(1) + (moment * phi).sum(1)
+        bent = (push[..., 1:] * d[..., 1:]).sum(-1) + (moment * phi).sum(-1)
         return np.sqrt(np.maximum(bent, 0.0) / self.kr[:, 0])
 
     def reset(self) -> None:
@@ -188,25 +194,29 @@ def assemble_elements(elements: ElementSet, x: np.ndarray, R: np.ndarray, tangen
 
 def fd_tangent(force, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:
     """(E, n, n) central-difference Jacobian of ``force(x, R)`` (E, n) with respect to each node's
-    position and spatial spin; ``x`` (E, k, 3), ``R`` (E, k, 3, 3), n = 6 k.  Symmetrised: at an
-    equilibrium the spin-based tangent of a conservative system is symmetric."""
+    position and spatial spin; ``x`` (E, k, 3), ``R`` (E, k, 3, 3), n = 6 k.  The 2 n perturbed states
+    of every element go to ``force`` together, on a leading axis (in batches of about ``BATCH``
+    element states): one call over many elements costs little more than one over a few.
+    Symmetrised: at an equilibrium the spin-based tangent of a conservative system is symmetric."""
     E, k = x.shape[:2]
-    J = np.empty((E, 6 * k, 6 * k))
-    for node in range(k):
-        for c in range(6):
-            col = 6 * node + c
-            if c < 3:
-                xp, xm = x.copy(), x.copy()
-                xp[:, node, c] += h_x
-                xm[:, node, c] -= h_x
-                fp, fm = force(xp, R)[1], force(xm, R)[1]
-                J[:, :, col] = (fp - fm) / (2 * h_x)
-            else:
-                w = np.zeros(3)
-                w[c - 3] = h_r
-                Rp, Rm = R.copy(), R.copy()
-                Rp[:, node] = exp_map(w) @ R[:, node]
-                Rm[:, node] = exp_map(-w) @ R[:, node]
-                fp, fm = force(x, Rp)[1], force(x, Rm)[1]
-                J[:, :, col] = (fp - fm) / (2 * h_r)
+    n = 6 * k
+    h = np.where(np.arange(n) % 6 < 3, h_x, h_r)
+    per_call = max(1, BATCH // max(E, 1))
+    J = np.empty((E, n, n))
+    for start in range(0, n, per_call):
+        cols = range(start, min(start + per_call, n))
+        xs = np.repeat(x[None], 2 * len(cols), axis=0)
+        Rs = np.repeat(R[None], 2 * len(cols), axis=0)
+        for i, col in enumerate(cols):
+            node, c = divmod(col, 6)
+            for j, sign in ((2 * i, 1.0), (2 * i + 1, -1.0)):
+                if c < 3:
+                    xs[j, :, node, c] += sign * h_x
+                else:
+                    w = np.zeros(3)
+                    w[c - 3] = sign * h_r
+                    Rs[j, :, node] = exp_map(w) @ R[:, node]
+        f = force(xs, Rs)[1]                                            # (2 m, E, n)
+        J[:, :, start:start + len(cols)] = np.moveaxis((f[0::2] - f[1::2]) / (2 * h[list(cols)])[:, None, None],
+                                                       0, -1)
     return 0.5 * (J + np.transpose(J, (0, 2, 1)))

@@ -25,16 +25,17 @@ GAUSS = np.array([[0.5, 0.5, 0.0], [0.0, 0.5, 0.5], [0.5, 0.0, 0.5]])   # mid-si
 
 
 def frames(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Rotation (E, 3, 3) whose rows are e1, e2, e3; local 2D corners (E, 3, 2); area (E,)."""
-    v1 = x[:, 1] - x[:, 0]
-    v2 = x[:, 2] - x[:, 0]
-    e1 = v1 / np.linalg.norm(v1, axis=1, keepdims=True)
-    v2 = v2 - np.einsum("ij,ij->i", v2, e1)[:, None] * e1
-    e2 = v2 / np.linalg.norm(v2, axis=1, keepdims=True)
+    """Rotation (..., 3, 3) whose rows are e1, e2, e3; local 2D corners (..., 3, 2); area (...) of
+    triangles with corners ``x`` (..., 3, 3)."""
+    v1 = x[..., 1, :] - x[..., 0, :]
+    v2 = x[..., 2, :] - x[..., 0, :]
+    e1 = v1 / np.linalg.norm(v1, axis=-1, keepdims=True)
+    v2 = v2 - np.einsum("...j,...j->...", v2, e1)[..., None] * e1
+    e2 = v2 / np.linalg.norm(v2, axis=-1, keepdims=True)
     e3 = np.cross(e1, e2)
-    R = np.stack([e1, e2, e3], axis=1)
-    xy = np.einsum("eij,ekj->eki", R[:, :2], x - x[:, :1])
-    area = 0.5 * (xy[:, 1, 0] * xy[:, 2, 1] - xy[:, 2, 0] * xy[:, 1, 1])
+    R = np.stack([e1, e2, e3], axis=-2)
+    xy = np.einsum("...ij,...kj->...ki", R[..., :2, :], x - x[..., :1, :])
+    area = 0.5 * (xy[..., 1, 0] * xy[..., 2, 1] - xy[..., 2, 0] * xy[..., 1, 1])
     return R, xy, area
 
 

@@ -180,7 +180,7 @@ class PathSolver:
         Rs = np.stack([R[s.pa], R[s.pb]], 1)
 
         def spring_force(xx, RR):
-            return s.forces(xx[:, 0], xx[:, 1], RR[:, 0], RR[:, 1])
+            return s.forces(xx[..., 0, :], xx[..., 1, :], RR[..., 0, :, :], RR[..., 1, :, :])
 
         np.add.at(f, pair_dofs.ravel(), spring_force(xs, Rs)[1].ravel())
         parts_v, parts_r, parts_c = [], [], []
