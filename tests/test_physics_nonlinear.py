@@ -132,23 +132,27 @@ def test_a_snap_lands_on_the_stable_equilibrium_at_its_stroke():
 
 def test_a_layer_that_snaps_back_is_recorded_through_its_snaps_to_solid():
     """The 25 deg specimen's layer (level 1): displacement control alone stops where its path turns back in
-    stroke (7.74 mm, its plies sliding into contact); with the snaps it reaches solid, each snap a drop of
-    the force at one step of stroke onto a stable branch (no negative pivot)."""
+    stroke (7.74 mm, its plies sliding into contact); with the snaps it reaches solid, each snap at one step
+    of stroke onto a stable branch (no negative pivot), a jump of its shape that raises the force by no more
+    than 0.1 % past the branch it left, and the one at 7.74 mm a drop of over 1 N."""
+    from rebo_fold.stiffness.physics import nonlinear
     from rebo_fold.stiffness.physics.nonlinear import path_solver
 
     layer = calibration.specimen(25.0).replace(n_layers=1)
     curve = path_solver(layer, 1, SHEET, contact=True).solve(8.8, strict=False, steps=40, first_step=8.8e-3,
                                                              jumps=True)
     assert curve.stopped == "" and curve.reached == pytest.approx(8.8)
-    assert len(curve.jumps) >= 1 and 7.0 < curve.jumps[0] < 8.5
     strokes = [p.stroke for p in curve.points]
-    drops = []
+    drops = {}
     for at in curve.jumps:
         i = strokes.index(at)
         before, after = curve.points[i - 1], curve.points[i]
-        assert after.stroke - before.stroke < 1e-3 and after.force < before.force and after.negative_pivots == 0
-        drops.append(before.force - after.force)
-    assert drops[0] > 1.0                  # the first snap: from 23.8 to 19.6 N at 7.74 mm
+        rise = max(before.tangent, 0.0) * 1e-3 * (after.stroke - before.stroke)     # what the branch would add
+        assert after.stroke - before.stroke <= 8.8 / 40 / 2 ** nonlinear.MAX_CUTS + 1e-9       # the smallest cut
+        assert after.negative_pivots == 0
+        assert after.force < before.force + rise + 1e-3 * before.force
+        drops[round(at, 2)] = before.force - after.force
+    assert drops[7.74] > 1.0               # the first big snap: from 23.8 to 19.6 N at 7.74 mm
     assert curve.to_dict()["snaps_at_stroke_mm"] == list(curve.jumps)
 
 

@@ -32,6 +32,7 @@ than one sheet thickness.  Units: mm, N, N/m.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -48,6 +49,7 @@ from .solve import SolveError
 from .worked import CreaseLaw
 
 MAX_ITERATIONS = 14
+STALL = 3                    # Newton gives up when its last STALL residuals have not halved the best before them
 MAX_CUTS = 6
 MAX_STEPS = 400
 RTOL = 1e-7                  # residual / the force scale K0 * stroke of the solve
@@ -128,6 +130,18 @@ class NonlinearCurve:
                 "rest_length_change_mm": self.rest_change, "snaps_at_stroke_mm": list(self.jumps),
                 "designed_state_stiffness_N_per_m": self.designed_stiffness,
                 "mesh": self.mesh, "seconds": self.seconds}
+
+
+@dataclass
+class Walk:
+    """Where ``PathSolver._walk`` ended: its last state (x, R, f, K, lu) at ``stroke`` mm, the points it
+    converged on, the strokes where it snapped, and why it stopped short of its goal ("" if it did not)."""
+
+    state: tuple
+    stroke: float
+    points: list
+    jumps: list
+    stopped: str = ""
 
 
 class PathSolver:
@@ -266,59 +280,65 @@ class PathSolver:
         to the stable equilibrium it falls into (``_jump``), and the path goes on from it.
         ``first_step`` (mm) starts with a smaller step, so the record's first secant is the tangent at rest."""
         t0 = time.perf_counter()
-        x, R, _, K, lu, k0 = self._at_rest(stroke)
-        scale = abs(k0) * stroke
-        ds_max = stroke / steps
-        ds = ds_max if first_step is None else min(first_step, ds_max)
-        s = 0.0
+        x, R, f, K, lu, k0 = self._at_rest(stroke)
+        walk = self._walk((x, R, f, K, lu), 0.0, stroke, stroke / steps, abs(k0) * stroke, first_step=first_step,
+                          jumps=jumps, strict=strict, progress=progress,
+                          budget=None if max_seconds is None else (t0, max_seconds))
+        points = walk.points
+        bif = next((p.stroke for p in points if p.negative_pivots > 0), None)
+        limit = next((_limit_between(a, b) for a, b in zip(points, points[1:]) if b.tangent <= 0), None)
+        change, designed = self._designed()
+        return NonlinearCurve(points=tuple(points), initial_stiffness=k0 * 1000.0, first_bifurcation=bif,
+                              limit_point=limit, target=float(stroke), stopped=walk.stopped, mesh=self.mesh_facts(),
+                              seconds=time.perf_counter() - t0, xyz=walk.state[0], rest_change=change,
+                              designed_stiffness=designed, jumps=tuple(walk.jumps))
+
+    def _walk(self, state, s: float, goal: float, ds_max: float, scale: float, *, first_step: float | None = None,
+              jumps: bool = False, strict: bool = True, name: str = "path following", progress=None,
+              budget: tuple[float, float] | None = None) -> Walk:
+        """Displacement control from ``state`` (x, R, f, K, lu) at stroke ``s`` towards ``goal`` mm, either
+        way, in steps of up to ``ds_max`` (the first ``first_step``; grown after easy steps, cut after failed
+        ones), each converged step committed.  Where no equilibrium is found after ``MAX_CUTS`` cuts the layer
+        snaps (``jumps``, see ``solve``) or the walk stops: a ``SolveError`` naming ``name`` and the last
+        converged stroke when ``strict`` or before any step, else it ends there, saying why.  ``budget``
+        (start, seconds) ends it when the time is spent."""
+        x, R, f, K, lu = state
+        ds = min(first_step or ds_max, ds_max)
         points: list[StrokePoint] = []
-        bif: float | None = None
-        limit: tuple[float, float] | None = None
-        stopped = ""
-        cuts = 0
-        steps_taken = 0
         jumped: list[float] = []
-        while s < stroke - 1e-12 and steps_taken < MAX_STEPS:
-            if max_seconds is not None and time.perf_counter() - t0 > max_seconds:
-                stopped = f"time budget of {max_seconds:g} s spent at {s:.3f} mm"
+        cuts, stopped = 0, ""
+        while abs(goal - s) > 1e-12 and len(points) < MAX_STEPS:
+            if budget is not None and time.perf_counter() - budget[0] > budget[1]:
+                stopped = f"time budget of {budget[1]:g} s spent at {s:.3f} mm"
                 break
-            step = min(ds, stroke - s)
-            ok, state = self._newton(x, R, K, lu, step, scale)
+            step = math.copysign(min(ds, abs(goal - s)), goal - s)
+            ok, new = self._newton(x, R, K, lu, step, scale, patient=cuts >= MAX_CUTS)
             if not ok and cuts >= MAX_CUTS and jumps:
-                ok, state = self._jump(x, R, K, lu, step, scale)      # the machine goes on: a snap
+                ok, new = self._jump(x, R, K, lu, step, scale)          # the machine goes on: a snap
                 if ok:
                     jumped.append(s + step)
-                    cuts, ds = 0, ds_max / 8.0                    # the new branch is a smooth one
+                    cuts, ds = 0, ds_max / 8.0                         # the new branch is a smooth one
             if not ok:
                 cuts += 1
-                ds = step / 2.0
+                ds = abs(step) / 2.0
                 if cuts > MAX_CUTS:
-                    error = SolveError("path following", f"no equilibrium within {step:.2g} mm past the last "
-                                       f"converged stroke after {MAX_CUTS} step cuts", last_stroke=s)
+                    error = SolveError(name, f"no equilibrium within {abs(step):.2g} mm past the last converged "
+                                       f"stroke after {MAX_CUTS} step cuts", last_stroke=s)
                     if strict or not points:
                         raise error
                     stopped = str(error)
                     break
                 continue
             s += step
-            steps_taken += 1
-            x, R, _, K, lu, point = self._accept(state, s)
+            x, R, f, K, lu, point = self._accept(new, s)
             points.append(point)
             if progress:
                 progress(f"stroke {s:.3f} mm: {point.force:.3f} N, tangent {point.tangent:.1f} N/m, "
                          f"{point.negative_pivots} negative pivot(s)")
-            if bif is None and point.negative_pivots > 0:
-                bif = s
-            if limit is None and point.tangent <= 0 and len(points) > 1:
-                limit = _limit_between(points[-2], points[-1])
             cuts = max(cuts - 1, 0)
             if point.iterations <= 4:
                 ds = min(ds * 1.5, ds_max)
-        change, designed = self._designed()
-        return NonlinearCurve(points=tuple(points), initial_stiffness=k0 * 1000.0, first_bifurcation=bif,
-                              limit_point=limit, target=float(stroke), stopped=stopped, mesh=self.mesh_facts(),
-                              seconds=time.perf_counter() - t0, xyz=x, rest_change=change,
-                              designed_stiffness=designed, jumps=tuple(jumped))
+        return Walk((x, R, f, K, lu), s, points, jumped, stopped)
 
     def solve_arc(self, stroke: float, steps: int = 40, max_steps: int = MAX_STEPS) -> NonlinearCurve:
         """Follow the path to ``stroke`` mm by arc-length continuation (``continuation.arc_length``): through
@@ -403,9 +423,12 @@ class PathSolver:
             mu = mu / 2.0 if mu > 1e-6 else 0.0
         return False, None
 
-    def _newton(self, x, R, K, lu, step: float, scale: float):
-        """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state)."""
+    def _newton(self, x, R, K, lu, step: float, scale: float, patient: bool = True):
+        """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state).  Unless ``patient``
+        it gives up once stalled (``STALL``): a smaller step is cheaper than iterations that do not converge,
+        and the last try before a snap is patient, so a layer snaps only where Newton cannot go on."""
         x1, R1 = self._predict(x, R, K, lu, step)
+        norms: list[float] = []
         for it in range(1, MAX_ITERATIONS + 1):
             f, K1 = self.internal(x1, R1)
             r = f[self.free]
@@ -414,6 +437,9 @@ class PathSolver:
             norm = float(np.abs(r).max())
             if norm <= RTOL * scale:
                 return True, (x1, R1, f, K1, it)
+            norms.append(norm)
+            if not patient and it >= 2 * STALL and min(norms[-STALL:]) > 0.5 * min(norms[:-STALL]):
+                return False, None                     # stalled (contact chattering, past a snap): cut the step
             Kff = K1[self.free][:, self.free].tocsc()
             try:
                 lu1 = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,

@@ -46,9 +46,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import SpecError
-from .solve import SolveError
-
-MAX_CUTS = 8
 
 
 @dataclass(frozen=True)
@@ -90,6 +87,7 @@ class Branch:
     start_tangent: float = 0.0
     points: tuple = ()
     stopped: str = ""                    # why a loading turned back before its stroke, if it did
+    jumps: tuple = ()                    # mm: strokes where a layer snapped on this leg
 
     def secant(self) -> float:
         """N/m: the force change over the stroke change of the leg."""
@@ -101,46 +99,33 @@ def cycles(solver, stroke: float, count: int = 2, steps: int = 20, first_step: f
     """Load the solver's spring from rest to ``stroke`` mm and back, ``count`` times, under displacement
     control, in steps of up to ``stroke / steps`` (each leg starting with ``first_step`` mm and growing
     while Newton converges quickly); each converged step is committed, so the creases remember how far
-    they were worked.  A leg that cannot go on raises ``SolveError`` naming it and the last stroke; with
-    ``strict`` False a loading that cannot (a snap displacement control cannot follow) turns back there
-    instead, saying so, and the later cycles turn at that stroke too."""
+    they were worked.  Where a layer snaps (displacement control finds no equilibrium near the last one),
+    it jumps to the stable state it falls into, as on the test machine (``PathSolver._walk``), loading and
+    unloading alike.  A leg that cannot go on even so raises ``SolveError`` naming it and the last stroke;
+    with ``strict`` False a loading turns back there instead, saying so, and the later cycles turn at that
+    stroke too."""
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise SpecError("count", f"= {count!r} cycles must be a whole number >= 1", "count = 2")
     x, R, f, K, lu, k0 = solver._at_rest(stroke)
-    scale, ds_max = abs(k0) * stroke, stroke / steps
+    state, scale, ds_max = (x, R, f, K, lu), abs(k0) * stroke, stroke / steps
     s, tangent = 0.0, k0 * 1e3
     out: list[Branch] = []
     for i in range(1, count + 1):
         for name, goal in ((f"load {i}", stroke), (f"unload {i}", 0.0)):
-            strokes, forces, start, why = [s], [float(solver.stroke_dir @ f)], tangent, ""
-            points: list = []
-            ds, cuts = min(first_step or ds_max, ds_max), 0
-            while abs(goal - s) > 1e-12:
-                step = math.copysign(min(ds, abs(goal - s)), goal - s)
-                ok, state = solver._newton(x, R, K, lu, step, scale)
-                if not ok:
-                    cuts += 1
-                    ds /= 2.0
-                    if cuts > MAX_CUTS:
-                        error = SolveError(name, f"no equilibrium past the last converged stroke after "
-                                           f"{MAX_CUTS} step cuts", last_stroke=s)
-                        if strict or goal == 0.0 or not points:
-                            raise error
-                        stroke = goal = s
-                        why = (f"{name} found no equilibrium past {s:.3f} mm (a snap displacement control cannot "
-                               "follow) and turned back there")
-                        break
-                    continue
-                s += step
-                x, R, f, K, lu, point = solver._accept(state, s)
-                strokes.append(s)
-                forces.append(point.force)
-                points.append(point)
-                tangent = point.tangent
-                cuts = max(cuts - 1, 0)
-                if point.iterations <= 4:
-                    ds = min(ds * 1.5, ds_max)
-            out.append(Branch(name, np.array(strokes), np.array(forces), start, tuple(points), why))
+            walk = solver._walk(state, s, goal, ds_max, scale, first_step=first_step, jumps=True,
+                                strict=strict or goal == 0.0, name=name)
+            why = ""
+            if walk.stopped:
+                why = (f"{name} found no equilibrium past {walk.stroke:.3f} mm even by a snap, and turned back "
+                       "there")
+                stroke = walk.stroke
+            start_force = float(solver.stroke_dir @ state[2])
+            strokes = [s] + [p.stroke for p in walk.points]
+            forces = [start_force] + [p.force for p in walk.points]
+            out.append(Branch(name, np.array(strokes), np.array(forces), tangent, tuple(walk.points), why,
+                              tuple(walk.jumps)))
+            state, s = walk.state, walk.stroke
+            tangent = walk.points[-1].tangent if walk.points else tangent
     return out
 
 
@@ -162,7 +147,7 @@ def reloaded(solver, stroke: float, cycle: int, steps: int = 40, first_step: flo
                           limit_point=limit, target=float(stroke), mesh={**solver.mesh_facts(), "cycle": cycle},
                           stopped=turned and f"{turned}: the creases were worked to there",
                           seconds=time.perf_counter() - t0,
-                          designed_stiffness=legs[0].start_tangent)
+                          designed_stiffness=legs[0].start_tangent, jumps=leg.jumps)
 
 
 def refuse_relaxed(sheet, cycle: int) -> None:
