@@ -4,6 +4,7 @@
     python examples/fit_worked_calibration.py --yields 20 30    # the yield rotations tried (deg)
     python examples/fit_worked_calibration.py --yields 15 20 25 30 40 --reuse docs/data/calibration_v2_worked.json
                                                                 # yields fitted before are not solved again
+    python examples/fit_worked_calibration.py --workers 2       # the virtual tests in 2 processes
 
 The law is a fitted line, two numbers, so two constants are fitted and no
 more: the crease yield rotation (``Sheet.crease_yield_deg``, by a search over
@@ -32,6 +33,7 @@ import json
 import math
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from rebo_fold.outputs import atomic_write
@@ -46,6 +48,7 @@ def main() -> None:
     ap.add_argument("--json", type=Path, default=ROOT / "docs" / "data" / "calibration_v2_worked.json")
     ap.add_argument("--sheet", type=Path, default=ROOT / "examples" / "sheets" / "synthetic-paper-worked-v2.toml")
     ap.add_argument("--reuse", type=Path, help="an earlier run's JSON: its fits at the same softening are kept")
+    ap.add_argument("--workers", type=int, default=1, help="processes for the virtual tests (each one test)")
     ap.add_argument("--uncertainty", type=Path, default=ROOT / "rebo_fold" / "stiffness" / "physics"
                     / "calibration_v2_worked_uncertainty.json")
     args = ap.parse_args()
@@ -53,47 +56,47 @@ def main() -> None:
     import numpy as np
 
     from rebo_fold.pattern.presets import preset
-    from rebo_fold.stiffness.physics import protocol
     from rebo_fold.stiffness.physics.calibration import BETAS, law, specimen, worked_uncertainty
     from rebo_fold.stiffness.physics.model import PhysicsModel
 
     base = PhysicsModel().sheet
     target = np.array([law(b) for b in BETAS])
     earlier = json.loads(args.reuse.read_text()) if args.reuse else {"fits": []}
-    if args.reuse and (earlier.get("softening") != SOFTENING or earlier.get("base_sheet") != base.to_dict()):
+    if args.reuse and (earlier.get("softening") != SOFTENING or earlier.get("base_sheet") != json.loads(json.dumps(base.to_dict()))):
         raise SystemExit(f"--reuse {args.reuse}: its fits are of another softening or base sheet; fit again")
     kept = {r["yield_deg"]: r for r in earlier["fits"]}
     fits = []
     t0 = time.perf_counter()
+    todo = [y for y in args.yields if y not in kept]
+    worked = [base.replace(crease_yield_deg=y, crease_softening=SOFTENING) for y in todo]
+    tests = run([(specimen(b), w, 2) for w in worked for b in BETAS], args.workers)
     for y in args.yields:
         if y in kept:
             fits.append(kept[y])
             continue
-        model = PhysicsModel(sheet=base.replace(crease_yield_deg=y, crease_softening=SOFTENING))
-        tests = [protocol.virtual_test(specimen(b), model, cycle=2) for b in BETAS]
-        k = np.array([t.fit.slope for t in tests])
+        i = todo.index(y) * len(BETAS)
+        k = np.array([t[0] for t in tests[i:i + len(BETAS)]])
         f = float(np.sum(k / target) / np.sum((k / target) ** 2))        # min sum ((f k - L) / L)^2
         res = f * k / target - 1.0
         fits.append({"yield_deg": y, "modulus_factor": f, "K_model_N_per_m": k.tolist(),
                      "K_fitted_N_per_m": (f * k).tolist(), "residuals": res.tolist(),
                      "rms_residual": float(np.sqrt(np.mean(res ** 2))),
-                     "hookean_share": [t.fit.fraction for t in tests],
+                     "hookean_share": [t[1] for t in tests[i:i + len(BETAS)]],
                      "ratio_K45_over_K25": float(k[-1] / k[1])})
         print(f"yield {y:g} deg: factor {f:.3f}, rms {fits[-1]['rms_residual']:.1%}, K45/K25 "
               f"{fits[-1]['ratio_K45_over_K25']:.2f}  ({time.perf_counter() - t0:.0f} s)", file=sys.stderr, flush=True)
     best = min(fits, key=lambda r: r["rms_residual"])
     f, y = best["modulus_factor"], best["yield_deg"]
     sheet = base.replace(crease_yield_deg=y, crease_softening=SOFTENING, E_MPa=base.E_MPa * f)
-    model = PhysicsModel(sheet=sheet)
-    first = [protocol.virtual_test(specimen(b), model).fit.slope for b in BETAS]
-    singles = {"25": (specimen(25.0), [320.0]), "35": (specimen(35.0), [540.0]), "45": (specimen(45.0), [725.0])}
+    singles = {"25": (25.0, [320.0]), "35": (35.0, [540.0]), "45": (45.0, [725.0])}
+    later = run([(specimen(b), sheet, 1) for b in BETAS] + [(specimen(b), sheet, 2) for b, _ in singles.values()]
+                + [(preset("juggler"), sheet, 2)], args.workers)
+    first = [t[0] for t in later[:len(BETAS)]]
     predictions = {}
-    for name, (spec, measured) in singles.items():
-        k = protocol.virtual_test(spec, model, cycle=2).fit.slope
-        predictions[f"single {name} deg"] = {"predicted_N_per_m": k, "measured_N_per_m": measured}
-    pair = protocol.virtual_test(preset("juggler"), model, cycle=2)
-    predictions["juggler pair"] = {"predicted_N_per_m": pair.fit.slope, "measured_N_per_m": [1035.0],
-                                   "hookean_share": pair.fit.fraction}
+    for (name, (_, measured)), t in zip(singles.items(), later[len(BETAS):]):
+        predictions[f"single {name} deg"] = {"predicted_N_per_m": t[0], "measured_N_per_m": measured}
+    predictions["juggler pair"] = {"predicted_N_per_m": later[-1][0], "measured_N_per_m": [1035.0],
+                                   "hookean_share": later[-1][1]}
     summary = {"version": "v2-worked", "softening": SOFTENING, "base_sheet": base.to_dict(), "fits": fits,
                "chosen": {"yield_deg": y,
                "modulus_factor": f, "E_MPa": sheet.E_MPa, "rms_residual": best["rms_residual"]},
@@ -116,6 +119,24 @@ def main() -> None:
               + ", ".join(f"{m:.0f}" for m in p["measured_N_per_m"]))
     if not math.isfinite(f):
         raise SystemExit("the fit failed")
+
+
+def virtual_k(job) -> tuple[float, float]:
+    """One virtual test, (design, sheet, cycle) -> (K N/m, Hookean share)."""
+    from rebo_fold.stiffness.physics import protocol
+    from rebo_fold.stiffness.physics.model import PhysicsModel
+
+    design, sheet, cycle = job
+    test = protocol.virtual_test(design, PhysicsModel(sheet=sheet), cycle=cycle)
+    return test.fit.slope, test.fit.fraction
+
+
+def run(jobs: list, workers: int) -> list[tuple[float, float]]:
+    """The virtual tests of ``jobs`` (design, sheet, cycle), in ``workers`` processes, in order."""
+    if workers <= 1:
+        return [virtual_k(j) for j in jobs]
+    with ProcessPoolExecutor(workers) as pool:
+        return list(pool.map(virtual_k, jobs))
 
 
 def write_sheet(summary: dict, path: Path) -> None:

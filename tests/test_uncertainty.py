@@ -108,7 +108,7 @@ def test_calibration_v2s_sheet_gets_v2s_term_and_a_changed_one_none():
     paper = sheet_preset("synthetic-paper-8mil")
     v1 = calibration_share(paper, 45.0)
     assert max(at.values()) < 0.7 * v1
-    for changed in (v2.replace(crease_yield_deg=30.0), v2.replace(E_MPa=v2.E_MPa * 1.01),
+    for changed in (v2.replace(crease_yield_deg=v2.crease_yield_deg + 5.0), v2.replace(E_MPa=v2.E_MPa * 1.01),
                     v2.replace(crease_softening=0.2), v2.replace(nu=0.4), v2.replace(crease_relaxation=0.5),
                     v2.replace(end_compliance=0.1)):
         assert calibration_share(changed, 45.0, loading=2) is None

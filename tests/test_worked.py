@@ -168,7 +168,8 @@ def test_calibration_v2_reproduces_its_45_degree_law_point():
     # its interval carries v2's own calibration term (the loading's), not v1's 11 %
     from rebo_fold.stiffness.physics.calibration import load_worked_uncertainty
 
-    assert test.interval.calibration == load_worked_uncertainty()["relative_sigma_at_law_points"]["45"]
+    assert test.interval.calibration == pytest.approx(load_worked_uncertainty()["relative_sigma_at_law_points"]["45"],
+                                                      rel=1e-12)
     assert test.interval.contains(float(law(45.0)))
 
 
