@@ -62,7 +62,8 @@ def main() -> None:
     base = PhysicsModel().sheet
     target = np.array([law(b) for b in BETAS])
     earlier = json.loads(args.reuse.read_text()) if args.reuse else {"fits": []}
-    if args.reuse and (earlier.get("softening") != SOFTENING or earlier.get("base_sheet") != json.loads(json.dumps(base.to_dict()))):
+    same_base = earlier.get("base_sheet") == json.loads(json.dumps(base.to_dict()))      # as the JSON holds it
+    if args.reuse and (earlier.get("softening") != SOFTENING or not same_base):
         raise SystemExit(f"--reuse {args.reuse}: its fits are of another softening or base sheet; fit again")
     kept = {r["yield_deg"]: r for r in earlier["fits"]}
     fits = []

@@ -1,6 +1,7 @@
 """The paper's two qualitative statements, predicted by calibration v2 (worked creases), not fitted.
 
     python examples/worked_trends.py        # table on stdout, docs/data/calibration_v2_trends.json
+    python examples/worked_trends.py --workers 2     # the virtual tests in 2 processes
 
 With the sheet ``examples/fit_worked_calibration.py`` fitted (read from
 ``examples/sheets/synthetic-paper-worked-v2.toml``), the second loading of the
@@ -27,24 +28,27 @@ CASES = {"tuck 4": dict(tuck=4.0), "tuck 6 (the specimen)": {}, "tuck 8": dict(t
 
 
 def main() -> None:
-    from rebo_fold.stiffness.physics import protocol
+    import argparse
+
+    from fit_worked_calibration import run
+
     from rebo_fold.stiffness.physics.calibration import specimen
     from rebo_fold.stiffness.physics.model import PhysicsModel
     from rebo_fold.stiffness.physics.sheet import load_sheet
     from rebo_fold.stiffness.stress import effective_area
 
-    models = {"v2 worked, second loading": (PhysicsModel(sheet=load_sheet(SHEET)), 2),
-              "v1 elastic": (PhysicsModel(), 1)}
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--workers", type=int, default=1, help="processes for the virtual tests (each one test)")
+    args = ap.parse_args()
+    models = {"v2 worked, second loading": (load_sheet(SHEET), 2), "v1 elastic": (PhysicsModel().sheet, 1)}
+    jobs = [(label, name, specimen(35.0, **changes), sheet, cycle)
+            for label, (sheet, cycle) in models.items() for name, changes in CASES.items()]
     rows = []
-    for label, (model, cycle) in models.items():
-        for name, changes in CASES.items():
-            spec = specimen(35.0, **changes)
-            t = protocol.virtual_test(spec, model, cycle=cycle)
-            k = t.fit.slope
-            modulus = k * spec.geometry.rest_length / effective_area(spec)      # N/m * mm / mm^2 = kPa
-            rows.append({"model": label, "case": name, "K_N_per_m": k, "effective_modulus_kPa": modulus,
-                         "hookean_share": t.fit.fraction, "seconds": t.seconds})
-            print(f"{label}, {name}: {k:.1f} N/m, E_eff {modulus:.1f} kPa", file=sys.stderr, flush=True)
+    for (label, name, spec, _, _), (k, share) in zip(jobs, run([j[2:] for j in jobs], args.workers)):
+        modulus = k * spec.geometry.rest_length / effective_area(spec)      # N/m * mm / mm^2 = kPa
+        rows.append({"model": label, "case": name, "K_N_per_m": k, "effective_modulus_kPa": modulus,
+                     "hookean_share": share})
+        print(f"{label}, {name}: {k:.1f} N/m, E_eff {modulus:.1f} kPa", file=sys.stderr, flush=True)
     out = ROOT / "docs" / "data" / "calibration_v2_trends.json"
     atomic_write(out, json.dumps({"sheet": str(SHEET.relative_to(ROOT)), "beta_deg": 35.0, "rows": rows,
                                   "units": "N/m, kPa (E_eff = K L0 / A, A = 3 sqrt(3) (a - b)^2)"},

@@ -338,6 +338,8 @@ class PathSolver:
             cuts = max(cuts - 1, 0)
             if point.iterations <= 4:
                 ds = min(ds * 1.5, ds_max)
+        if abs(goal - s) > 1e-12 and not stopped:
+            stopped = f"{MAX_STEPS} steps taken, at {s:.3f} mm"
         return Walk((x, R, f, K, lu), s, points, jumped, stopped)
 
     def solve_arc(self, stroke: float, steps: int = 40, max_steps: int = MAX_STEPS) -> NonlinearCurve:

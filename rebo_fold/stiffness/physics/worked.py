@@ -116,8 +116,7 @@ def cycles(solver, stroke: float, count: int = 2, steps: int = 20, first_step: f
                                 strict=strict or goal == 0.0, name=name)
             why = ""
             if walk.stopped:
-                why = (f"{name} found no equilibrium past {walk.stroke:.3f} mm even by a snap, and turned back "
-                       "there")
+                why = f"{name} stopped ({walk.stopped}) and turned back there"
                 stroke = walk.stroke
             start_force = float(solver.stroke_dir @ state[2])
             strokes = [s] + [p.stroke for p in walk.points]
