@@ -201,10 +201,11 @@ def fd_tangent(force, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: floa
     E, k = x.shape[:2]
     n = 6 * k
     h = np.where(np.arange(n) % 6 < 3, h_x, h_r)
-    per_call = max(1, BATCH // max(E, 1))
+    per_call = max(1, BATCH // (2 * max(E, 1)))                # columns per call, two states each
     J = np.empty((E, n, n))
     for start in range(0, n, per_call):
-        cols = range(start, min(start + per_call, n))
+        stop = min(start + per_call, n)
+        cols = range(start, stop)
         xs = np.repeat(x[None], 2 * len(cols), axis=0)
         Rs = np.repeat(R[None], 2 * len(cols), axis=0)
         for i, col in enumerate(cols):
@@ -217,6 +218,5 @@ def fd_tangent(force, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: floa
                     w[c - 3] = sign * h_r
                     Rs[j, :, node] = exp_map(w) @ R[:, node]
         f = force(xs, Rs)[1]                                            # (2 m, E, n)
-        J[:, :, start:start + len(cols)] = np.moveaxis((f[0::2] - f[1::2]) / (2 * h[list(cols)])[:, None, None],
-                                                       0, -1)
+        J[:, :, start:stop] = np.moveaxis((f[0::2] - f[1::2]) / (2 * h[start:stop])[:, None, None], 0, -1)
     return 0.5 * (J + np.transpose(J, (0, 2, 1)))
