@@ -32,6 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import elements as el
+from . import vec3
 
 EPS_ROT = 1e-8          # below this rotation angle the series forms are used
 BATCH = 20000           # element states per force call of fd_tangent (memory: ~10 kB each)
@@ -56,28 +57,6 @@ def exp_map(w: np.ndarray) -> np.ndarray:
     return np.eye(3) + a * W + b * (W @ W)
 
 
-def log_map(R: np.ndarray) -> np.ndarray:
-    """Rotation vectors of rotation matrices (angles below pi), (..., 3, 3) -> (..., 3)."""
-    c = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
-    th = np.arccos(c)
-    v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1)
-    s = np.sin(th)
-    small = th < 1e-6
-    factor = np.where(small, 0.5 + th ** 2 / 12.0, th / (2.0 * np.where(small, 1.0, s)))
-    return factor[..., None] * v
-
-
-def ts_inverse(theta: np.ndarray) -> np.ndarray:
-    """T_s(theta)^-1: maps the spatial spin of exp([theta]x) to the change of theta, (..., 3) -> (..., 3, 3)."""
-    th = np.linalg.norm(theta, axis=-1)[..., None, None]
-    small = th < 1e-4
-    safe = np.where(small, 1.0, th)
-    half = safe / 2.0
-    c = np.where(small, 1.0 / 12.0 + th ** 2 / 720.0, (1.0 - half / np.tan(half)) / safe ** 2)
-    outer = theta[..., :, None] * theta[..., None, :]
-    return np.eye(3) * (1.0 - c * th ** 2) - 0.5 * skew(theta) + c * outer       # T T = theta theta^T - th^2 I
-
-
 class ElementSet:
     """The triangles of a mesh at their rest state: initial frames, local corners, local matrices."""
 
@@ -85,40 +64,48 @@ class ElementSet:
         self.tri = tri
         self.dofs = element_dofs(tri)                                                           # (E, 18)
         x0 = X[tri]
-        self.R0, _xy, _ = el.frames(x0)
-        self.R0T = np.swapaxes(self.R0, -1, -2)[:, None]                                        # (E, 1, 3, 3)
-        self.Xbar = np.einsum("eij,ekj->eki", self.R0, x0 - x0.mean(axis=1, keepdims=True))   # (E, 3, 3)
+        R0, _xy, _ = el.frames(x0)
+        Xbar = np.einsum("eij,ekj->eki", R0, x0 - x0.mean(axis=1, keepdims=True))             # (E, 3, 3)
+        # component-first (``vec3``), broadcasting over (corner, state, element)
+        self.R0T = np.ascontiguousarray(np.transpose(R0, (2, 1, 0)))[:, :, None, None]         # (3, 3, 1, 1, E)
+        self.Xbar = np.ascontiguousarray(np.transpose(Xbar, (2, 1, 0)))[:, :, None]           # (3, 3, 1, E)
         self.K = K_local                                                                        # (E, 18, 18)
 
     def forces(self, xe: np.ndarray, Re: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Energy (..., E) and internal force (..., E, 18) -- per node (f_x, moment) -- of elements with
         corner positions ``xe`` (..., E, 3, 3) and corner rotations ``Re`` (..., E, 3, 3, 3); a leading
-        axis holds several states of every element (``fd_tangent``'s perturbations)."""
-        R, xy, _ = el.frames(xe)
-        r = xe - xe.mean(axis=-2, keepdims=True)
-        ubar = np.einsum("...ij,...kj->...ki", R, r) - self.Xbar                              # (..., E, 3, 3)
-        Rbar = R[..., None, :, :] @ Re @ self.R0T                                                # R R_i R0^T
-        tbar = log_map(Rbar)                                                                     # (..., E, 3, 3)
-        lead = xe.shape[:-2]
-        d = np.concatenate([ubar, tbar], axis=-1).reshape(*lead, 18)
+        axis holds several states of every element."""
+        lead, E = xe.shape[:-3], xe.shape[-3]
+        x = np.ascontiguousarray(np.transpose(xe.reshape(-1, E, 3, 3), (3, 2, 0, 1)))
+        Q = np.ascontiguousarray(np.transpose(Re.reshape(-1, E, 3, 3, 3), (3, 4, 2, 0, 1)))
+        energy, f = self.forces_c(x, Q)
+        return energy.reshape(*lead, E), np.moveaxis(f, 0, -1).reshape(*lead, E, 18)
+
+    def forces_c(self, x: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``forces`` component-first (``vec3``): corners x (coordinate, corner, state, element), rotations
+        Q (3, 3, corner, state, element); energy (state, element), force (18, state, element)."""
+        E = x.shape[-1]
+        R, L, a, b = el.frame_components(x)
+        Rc = R[:, :, None]                                                    # the same frame for every corner
+        r = x - x.mean(axis=1, keepdims=True)
+        ubar = vec3.mv(Rc, r) - self.Xbar
+        # log(R R_i R0^T) = R log(R_i W) with W = R0^T R (log is isotropic): one product per corner, not two
+        tbar = vec3.mv(Rc, vec3.log_map(vec3.mm(Q, vec3.mm(self.R0T[:, :, 0], R)[:, :, None])))
+        d = np.transpose(np.concatenate([ubar, tbar]), (2, 3, 1, 0)).reshape(-1, E, 18)
         fl = np.matmul(self.K, d[..., None])[..., 0]
         energy = 0.5 * np.einsum("...i,...i->...", d, fl)
-        fl = fl.reshape(*lead, 3, 6)
-        G = np.einsum("...ji,...kj->...ki", R, fl[..., :3])                                     # Re^T g_u
-        H = ts_inverse(tbar)
-        M = np.einsum("...ji,...kj->...ki", R, np.einsum("...kji,...kj->...ki", H, fl[..., 3:]))  # Re^T H^T g_t
-        fx = G - G.mean(axis=-2, keepdims=True)
-        V = np.cross(G, r).sum(axis=-2) - M.sum(axis=-2)                                         # couples the spin
-        P = np.einsum("...ij,...j->...i", R, V)
-        e2, e3 = R[..., 1, :], R[..., 2, :]
-        L = np.linalg.norm(xe[..., 1, :] - xe[..., 0, :], axis=-1)
-        a, b = xy[..., 2, 0], xy[..., 2, 1]
-        c12 = (-(P[..., 1] + P[..., 0] * a / b)[..., None] * e3 + P[..., 2:3] * e2) / L[..., None]
-        c13 = (P[..., 0] / b)[..., None] * e3
-        fx[..., 0, :] -= c12 + c13
-        fx[..., 1, :] += c12
-        fx[..., 2, :] += c13
-        return energy, np.concatenate([fx, M], axis=-1).reshape(*lead, 18)
+        fl = np.transpose(fl.reshape(-1, E, 3, 6), (3, 2, 0, 1))               # (6, corner, state, element)
+        G = vec3.mtv(Rc, fl[:3])                                              # R^T g_u
+        M = vec3.mtv(Rc, vec3.ts_inverse_t(tbar, fl[3:]))                     # R^T H^T g_t
+        fx = G - G.mean(axis=1, keepdims=True)
+        P = vec3.mv(R, vec3.cross(G, r).sum(axis=1) - M.sum(axis=1))        # couples the frame's spin
+        e2, e3 = R[1], R[2]
+        c12 = (-(P[1] + P[0] * a / b) * e3 + P[2] * e2) / L
+        c13 = (P[0] / b) * e3
+        fx[:, 0] -= c12 + c13
+        fx[:, 1] += c12
+        fx[:, 2] += c13
+        return energy, np.transpose(np.concatenate([fx, M]), (1, 0, 2, 3)).reshape(18, -1, E)
 
 
 class SpringSet:
@@ -134,32 +121,46 @@ class SpringSet:
         self.reset()
 
     def _phi(self, xa, xb, Ra, Rb):
+        """Component-first (``vec3``): positions (3, S, P), rotations (3, 3, S, P)."""
+        F = np.transpose(self.F, (1, 2, 0))[:, :, None]                      # (3, 3, 1, P)
         r = xb - xa
-        d = np.einsum("...ij,...kj,...k->...i", self.F, Ra, r)              # F0 Ra^T r
-        theta = log_map(np.einsum("...ji,...jk->...ik", Ra, Rb))             # log(Ra^T Rb)
-        return r, d, theta, np.einsum("...ij,...j->...i", self.F, theta) - self.rest
+        d = vec3.mv(F, vec3.mtv(Ra, r))                                       # F0 Ra^T r
+        theta = vec3.log_map(vec3.mtm(Ra, Rb))                                # log(Ra^T Rb)
+        return F, r, d, theta, vec3.mv(F, theta) - self.rest.T[:, None]
 
     def forces(self, xa: np.ndarray, xb: np.ndarray, Ra: np.ndarray, Rb: np.ndarray):
-        """Energy (..., P) and force (..., P, 12): (f_xa, m_a, f_xb, m_b); a leading axis holds several
-        states of every spring."""
-        r, d, theta, phi = self._phi(xa, xb, Ra, Rb)
-        push, moment = self.kt * d, self.kr * phi
-        bent = 0.5 * (push[..., 1:] * d[..., 1:]).sum(-1) + 0.5 * (moment * phi).sum(-1)
+        """Energy (..., P) and force (..., P, 12): (f_xa, m_a, f_xb, m_b) of springs whose nodes are at ``xa``,
+        ``xb`` (..., P, 3) turned by ``Ra``, ``Rb`` (..., P, 3, 3); a leading axis holds several states of
+        every spring."""
+        lead, P = xa.shape[:-2], xa.shape[-2]
+        x = np.transpose(np.stack([xa, xb], -2).reshape(-1, P, 2, 3), (3, 2, 0, 1))
+        Q = np.transpose(np.stack([Ra, Rb], -3).reshape(-1, P, 2, 3, 3), (3, 4, 2, 0, 1))
+        energy, f = self.forces_c(x, Q)
+        return energy.reshape(*lead, P), np.moveaxis(f, 0, -1).reshape(*lead, P, 12)
+
+    def forces_c(self, x: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``forces`` component-first (``vec3``): nodes a, b at x (coordinate, node, state, spring) turned
+        by Q (3, 3, node, state, spring); energy (state, spring), force (12, state, spring)."""
+        xa, xb, Ra, Rb = x[:, 0], x[:, 1], Q[:, :, 0], Q[:, :, 1]
+        F, r, d, theta, phi = self._phi(xa, xb, Ra, Rb)
+        push, moment = self.kt.T[:, None] * d, self.kr.T[:, None] * phi
+        bent = 0.5 * (push[1:] * d[1:]).sum(0) + 0.5 * vec3.dot(moment, phi)
         if self.law is not None:               # a crease that yields: its arc's bending modes soften (``worked``)
             keep = self.law.secant(np.maximum(self.worked, self.demand(push, d, moment, phi)))
-            push[..., 1:] *= keep[..., None]
-            moment *= keep[..., None]
+            push[1:] *= keep
+            moment *= keep
             bent *= keep
-        energy = 0.5 * push[..., 0] * d[..., 0] + bent
-        g = np.einsum("...ij,...kj,...k->...i", Ra, self.F, push)            # Ra F0^T kt d
-        h = np.einsum("...ji,...j->...i", self.F, moment)                    # F0^T moment (body frame)
-        m = np.einsum("...ij,...kj,...k->...i", Ra, ts_inverse(theta), h)    # Ra H^T h
-        return energy, np.concatenate([-g, np.cross(g, r) - m, g, m], axis=-1)
+        energy = 0.5 * push[0] * d[0] + bent
+        g = vec3.mv(Ra, vec3.mtv(F, push))                                    # Ra F0^T kt d
+        m = vec3.mv(Ra, vec3.ts_inverse_t(theta, vec3.mtv(F, moment)))        # Ra H^T F0^T moment
+        return energy, np.concatenate([-g, vec3.cross(g, r) - m, g, m])
+
 
     def demand(self, push, d, moment, phi) -> np.ndarray:
-        """(..., P) the fold rotation (rad) that would store the elastic energy of the crease's bending modes
-        (fold, twist, the arc's opening along chord and bisector): what a worked crease remembers."""
-        bent = (push[..., 1:] * d[..., 1:]).sum(-1) + (moment * phi).sum(-1)
+        """(S, P) the fold rotation (rad) that would store the elastic energy of the crease's bending modes
+        (fold, twist, the arc's opening along chord and bisector): what a worked crease remembers.
+        Component-first, as ``_phi``."""
+        bent = (push[1:] * d[1:]).sum(0) + vec3.dot(moment, phi)
         return np.sqrt(np.maximum(bent, 0.0) / self.kr[:, 0])
 
     def reset(self) -> None:
@@ -170,8 +171,10 @@ class SpringSet:
     def commit(self, xa: np.ndarray, xb: np.ndarray, Ra: np.ndarray, Rb: np.ndarray) -> None:
         """A converged state: each crease remembers the largest bending demand it has been through."""
         if self.law is not None:
-            _, d, _, phi = self._phi(xa, xb, Ra, Rb)
-            self.worked = np.maximum(self.worked, self.demand(self.kt * d, d, self.kr * phi, phi))
+            _, _, d, _, phi = self._phi(xa.T[:, None], xb.T[:, None], np.transpose(Ra, (1, 2, 0))[:, :, None],
+                                        np.transpose(Rb, (1, 2, 0))[:, :, None])
+            kt, kr = self.kt.T[:, None], self.kr.T[:, None]
+            self.worked = np.maximum(self.worked, self.demand(kt * d, d, kr * phi, phi)[0])
 
 
 def element_dofs(tri: np.ndarray) -> np.ndarray:
@@ -188,35 +191,37 @@ def assemble_elements(elements: ElementSet, x: np.ndarray, R: np.ndarray, tangen
     np.add.at(f, dofs.ravel(), elements.forces(xe, Re)[1].ravel())
     if not tangent:
         return f, None
-    Ke = fd_tangent(elements.forces, xe, Re)
+    Ke = fd_tangent(elements.forces_c, xe, Re)
     return f, (Ke.ravel(), np.repeat(dofs, 18, 1).ravel(), np.tile(dofs, (1, 18)).ravel())
 
 
-def fd_tangent(force, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:
-    """(E, n, n) central-difference Jacobian of ``force(x, R)`` (E, n) with respect to each node's
-    position and spatial spin; ``x`` (E, k, 3), ``R`` (E, k, 3, 3), n = 6 k.  The 2 n perturbed states
-    of every element go to ``force`` together, on a leading axis (in batches of about ``BATCH``
-    element states): one call over many elements costs little more than one over a few.
+def fd_tangent(force_c, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:
+    """(E, n, n) central-difference Jacobian of ``force_c``'s force with respect to each node's position
+    and spatial spin, at nodes ``x`` (E, k, 3) turned by ``R`` (E, k, 3, 3), n = 6 k.  ``force_c`` works
+    component-first (an ``ElementSet``'s or ``SpringSet``'s ``forces_c``): the 2 n perturbed states of
+    every element go to it together, on its state axis (in batches of about ``BATCH`` element states).
     Symmetrised: at an equilibrium the spin-based tangent of a conservative system is symmetric."""
     E, k = x.shape[:2]
     n = 6 * k
     h = np.where(np.arange(n) % 6 < 3, h_x, h_r)
     per_call = max(1, BATCH // (2 * max(E, 1)))                # columns per call, two states each
+    turns = np.transpose(exp_map(np.concatenate([np.eye(3), -np.eye(3)]) * h_r), (1, 2, 0))  # +-h_r about each axis
+    xc = np.transpose(x, (2, 1, 0))                                   # (3, k, E)
+    Rc = np.transpose(R, (2, 3, 1, 0))                                # (3, 3, k, E)
+    turned = vec3.mm(turns[:, :, :, None, None], Rc[:, :, None])      # (3, 3, turn, k, E)
     J = np.empty((E, n, n))
     for start in range(0, n, per_call):
         stop = min(start + per_call, n)
-        cols = range(start, stop)
-        xs = np.repeat(x[None], 2 * len(cols), axis=0)
-        Rs = np.repeat(R[None], 2 * len(cols), axis=0)
-        for i, col in enumerate(cols):
+        states = 2 * (stop - start)
+        xs = np.repeat(xc[:, :, None], states, axis=2)                # (3, k, state, E)
+        Rs = np.repeat(Rc[:, :, :, None], states, axis=3)             # (3, 3, k, state, E)
+        for i, col in enumerate(range(start, stop)):
             node, c = divmod(col, 6)
             for j, sign in ((2 * i, 1.0), (2 * i + 1, -1.0)):
                 if c < 3:
-                    xs[j, :, node, c] += sign * h_x
+                    xs[c, node, j] += sign * h_x
                 else:
-                    w = np.zeros(3)
-                    w[c - 3] = sign * h_r
-                    Rs[j, :, node] = exp_map(w) @ R[:, node]
-        f = force(xs, Rs)[1]                                            # (2 m, E, n)
-        J[:, :, start:stop] = np.moveaxis((f[0::2] - f[1::2]) / (2 * h[start:stop])[:, None, None], 0, -1)
+                    Rs[:, :, node, j] = turned[:, :, c - 3 + (3 if sign < 0 else 0), node]
+        f = force_c(xs, Rs)[1]                                         # (n, state, E)
+        J[:, :, start:stop] = np.transpose((f[:, 0::2] - f[:, 1::2]) / (2 * h[start:stop])[:, None], (2, 0, 1))
     return 0.5 * (J + np.transpose(J, (0, 2, 1)))

@@ -21,22 +21,32 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import vec3
+
 GAUSS = np.array([[0.5, 0.5, 0.0], [0.0, 0.5, 0.5], [0.5, 0.0, 0.5]])   # mid-side points, weight A/3
 
 
 def frames(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rotation (..., 3, 3) whose rows are e1, e2, e3; local 2D corners (..., 3, 2); area (...) of
     triangles with corners ``x`` (..., 3, 3)."""
-    v1 = x[..., 1, :] - x[..., 0, :]
-    v2 = x[..., 2, :] - x[..., 0, :]
-    e1 = v1 / np.linalg.norm(v1, axis=-1, keepdims=True)
-    v2 = v2 - np.einsum("...j,...j->...", v2, e1)[..., None] * e1
-    e2 = v2 / np.linalg.norm(v2, axis=-1, keepdims=True)
-    e3 = np.cross(e1, e2)
-    R = np.stack([e1, e2, e3], axis=-2)
-    xy = np.einsum("...ij,...kj->...ki", R[..., :2, :], x - x[..., :1, :])
-    area = 0.5 * (xy[..., 1, 0] * xy[..., 2, 1] - xy[..., 2, 0] * xy[..., 1, 1])
-    return R, xy, area
+    R, L, a, b = frame_components(np.moveaxis(x, (-1, -2), (0, 1)))
+    xy = np.zeros(x.shape[:-1] + (2,))
+    xy[..., 1, 0], xy[..., 2, 0], xy[..., 2, 1] = L, a, b
+    return np.moveaxis(R, (0, 1), (-2, -1)), xy, 0.5 * L * b
+
+
+def frame_components(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The frames of triangles with corners ``x`` (3 coordinates, 3 corners, *N), component-first (``vec3``):
+    rows e1, e2, e3 (3, 3, *N), and the local corners -- corner 1 at the origin, corner 2 at (L, 0), corner 3
+    at (a, b)."""
+    v1, v2 = x[:, 1] - x[:, 0], x[:, 2] - x[:, 0]
+    L = vec3.norm(v1)
+    e1 = v1 / L
+    a = vec3.dot(v2, e1)
+    w = v2 - a * e1
+    b = vec3.norm(w)
+    e2 = w / b
+    return np.stack([e1, e2, vec3.cross(e1, e2)]), L, a, b
 
 
 def _bc(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

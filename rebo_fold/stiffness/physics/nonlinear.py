@@ -144,6 +144,22 @@ class Walk:
     stopped: str = ""
 
 
+class _Pattern:
+    """A CSR matrix of entries at fixed (row, column) positions, with duplicates, summed by one bincount: the
+    shell's and the springs' tangent keep their sparsity along the path, so it is sorted once, not per
+    Newton iteration."""
+
+    def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int):
+        unique, self.inverse = np.unique(rows.astype(np.int64) * n + cols, return_inverse=True)
+        self.indices = unique % n
+        self.indptr = np.concatenate([[0], np.cumsum(np.bincount(unique // n, minlength=n))])
+        self.n = n
+
+    def matrix(self, values: np.ndarray) -> sp.csr_matrix:
+        data = np.bincount(self.inverse, weights=values, minlength=len(self.indices))
+        return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+
+
 class PathSolver:
     """The corotational mesh under the rig; ``solve(stroke)`` follows the path (see module doc)."""
 
@@ -167,6 +183,10 @@ class PathSolver:
         self.stroke_dir[6 * top + 2] = -1.0                 # compression: the plate moves down
         self._pair_dofs = np.concatenate([6 * system.pa[:, None] + np.arange(6),
                                           6 * system.pb[:, None] + np.arange(6)], 1)
+        shell, pairs = self.elements.dofs, self._pair_dofs
+        self._pattern = _Pattern(np.concatenate([np.repeat(shell, 18, 1).ravel(), np.repeat(pairs, 12, 1).ravel()]),
+                                 np.concatenate([np.tile(shell, (1, 18)).ravel(), np.tile(pairs, (1, 12)).ravel()]),
+                                 6 * self.n)
         self._rest: Any = None                          # relaxation.RestState, once solved
 
     def rest_state(self):
@@ -188,31 +208,18 @@ class PathSolver:
     def internal(self, x: np.ndarray, R: np.ndarray, tangent: bool = True):
         """Internal force (6N,) and, with ``tangent``, the tangent (6N x 6N, CSR) at state (x, R)."""
         s = self.springs
-        pair_dofs = self._pair_dofs
         f, shell = assemble_elements(self.elements, x, R, tangent)
-        xs = np.stack([x[s.pa], x[s.pb]], 1)
-        Rs = np.stack([R[s.pa], R[s.pb]], 1)
-
-        def spring_force(xx, RR):
-            return s.forces(xx[..., 0, :], xx[..., 1, :], RR[..., 0, :, :], RR[..., 1, :, :])
-
-        np.add.at(f, pair_dofs.ravel(), spring_force(xs, Rs)[1].ravel())
-        parts_v, parts_r, parts_c = [], [], []
-        if shell is not None:
-            Ks = fd_tangent(spring_force, xs, Rs)
-            parts_v += [shell[0], Ks.ravel()]
-            parts_r += [shell[1], np.repeat(pair_dofs, 12, 1).ravel()]
-            parts_c += [shell[2], np.tile(pair_dofs, (1, 12)).ravel()]
+        np.add.at(f, self._pair_dofs.ravel(), s.forces(x[s.pa], x[s.pb], R[s.pa], R[s.pb])[1].ravel())
+        contact = None
         if self.contact is not None:
-            fc, (vc, rc, cc) = self.contact.forces(x, tangent)
+            fc, contact = self.contact.forces(x, tangent)
             f += fc
-            parts_v.append(vc)
-            parts_r.append(rc)
-            parts_c.append(cc)
         if not tangent:
             return f, None
-        K = sp.csr_matrix((np.concatenate(parts_v), (np.concatenate(parts_r), np.concatenate(parts_c))),
-                          shape=(6 * self.n,) * 2)
+        springs = fd_tangent(s.forces_c, np.stack([x[s.pa], x[s.pb]], 1), np.stack([R[s.pa], R[s.pb]], 1))
+        K = self._pattern.matrix(np.concatenate([shell[0], springs.ravel()]))
+        if contact is not None and len(contact[0]):
+            K = K + sp.csr_matrix((contact[0], (contact[1], contact[2])), shape=K.shape)
         return f, K
 
     @staticmethod
