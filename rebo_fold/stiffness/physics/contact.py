@@ -34,6 +34,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..curve import STACK_MODULUS_MPA
+from . import vec3
 from .mesh import ShellMesh
 
 NEAREST = 4            # faces each node is tested against at rest (which nodes are on a crease)
@@ -46,42 +47,43 @@ STEP = 1e-6            # mm: the central differences of a pair's tangent
 def closest(pt: np.ndarray, q: np.ndarray):
     """Points ``pt`` (..., 3) against triangles ``q`` (..., 3, 3): the signed distance to the plane, the
     closest point of the triangle as barycentric weights, the distance to it, the unit vector from it to
-    the point, and whether the plane's foot is on the face within ``INSIDE``."""
-    e1, e2 = q[..., 1, :] - q[..., 0, :], q[..., 2, :] - q[..., 0, :]
-    nrm = np.cross(e1, e2)
-    nrm /= np.linalg.norm(nrm, axis=-1, keepdims=True)
-    d = pt - q[..., 0, :]
-    signed = np.einsum("...i,...i->...", d, nrm)
-    foot = d - signed[..., None] * nrm
-    d00, d01, d11 = (np.einsum("...i,...i->...", a, b) for a, b in ((e1, e1), (e1, e2), (e2, e2)))
-    d20, d21 = np.einsum("...i,...i->...", foot, e1), np.einsum("...i,...i->...", foot, e2)
+    the point, and whether the plane's foot is on the face within ``INSIDE``.  Worked component-first
+    (``vec3``)."""
+    P = np.ascontiguousarray(np.moveaxis(pt, -1, 0))                     # (3, ...)
+    Q = np.ascontiguousarray(np.moveaxis(q, (-1, -2), (0, 1)))           # (3, corner, ...)
+    e1, e2 = Q[:, 1] - Q[:, 0], Q[:, 2] - Q[:, 0]
+    nrm = vec3.cross(e1, e2)
+    nrm /= vec3.norm(nrm)
+    d = P - Q[:, 0]
+    signed = vec3.dot(d, nrm)
+    foot = d - signed * nrm
+    d00, d01, d11 = vec3.dot(e1, e1), vec3.dot(e1, e2), vec3.dot(e2, e2)
+    d20, d21 = vec3.dot(foot, e1), vec3.dot(foot, e2)
     den = d00 * d11 - d01 ** 2
     v = (d11 * d20 - d01 * d21) / den
     w = (d00 * d21 - d01 * d20) / den
-    bary = np.stack([1.0 - v - w, v, w], axis=-1)
-    inside = np.all(bary >= -INSIDE, axis=-1)
-    on_face = np.all(bary >= 0, axis=-1)
+    bary = np.stack([1.0 - v - w, v, w])
+    inside = np.all(bary >= -INSIDE, axis=0)
+    on_face = np.all(bary >= 0, axis=0)
     # off the face, the closest point is on the nearest edge
     best = np.full(signed.shape, np.inf)
     edge_bary = np.zeros_like(bary)
     for a, b in ((0, 1), (1, 2), (2, 0)):
-        ab = q[..., b, :] - q[..., a, :]
-        s = np.clip(np.einsum("...i,...i->...", pt - q[..., a, :], ab) / np.einsum("...i,...i->...", ab, ab),
-                    0.0, 1.0)
-        off = pt - (q[..., a, :] + s[..., None] * ab)
-        dist2 = np.einsum("...i,...i->...", off, off)
+        ab = Q[:, b] - Q[:, a]
+        s = np.clip(vec3.dot(P - Q[:, a], ab) / vec3.dot(ab, ab), 0.0, 1.0)
+        off = P - (Q[:, a] + s * ab)
+        dist2 = vec3.dot(off, off)
         nearer = dist2 < best
         best = np.where(nearer, dist2, best)
         wts = np.zeros_like(bary)
-        wts[..., a], wts[..., b] = 1.0 - s, s
-        edge_bary = np.where(nearer[..., None], wts, edge_bary)
-    bary = np.where(on_face[..., None], bary, edge_bary)
-    off = pt - np.einsum("...c,...ci->...i", bary, q)
-    dist = np.where(on_face, np.abs(signed), np.sqrt(np.einsum("...i,...i->...", off, off)))
+        wts[a], wts[b] = 1.0 - s, s
+        edge_bary = np.where(nearer, wts, edge_bary)
+    bary = np.where(on_face, bary, edge_bary)
+    off = P - (bary[0] * Q[:, 0] + bary[1] * Q[:, 1] + bary[2] * Q[:, 2])
+    dist = np.where(on_face, np.abs(signed), vec3.norm(off))
     along_normal = on_face | (dist == 0)
-    unit = np.where(along_normal[..., None], np.where(signed < 0, -1.0, 1.0)[..., None] * nrm,
-                    off / np.where(dist > 0, dist, 1.0)[..., None])
-    return signed, bary, dist, unit, inside
+    unit = np.where(along_normal, np.where(signed < 0, -1.0, 1.0) * nrm, off / np.where(dist > 0, dist, 1.0))
+    return signed, np.moveaxis(bary, 0, -1), dist, np.moveaxis(unit, 0, -1), inside
 
 
 class PlyContact:
