@@ -60,7 +60,7 @@ def test_corotational_element_force_is_the_energy_gradient_and_rigid_motion_is_f
     rigid = es.forces(np.einsum("eij,ekj->eki", Q, X) + 5.0, np.repeat(Q[:, None], 3, axis=1))
     assert np.abs(rigid[0]).max() < 1e-20 and np.abs(rigid[1]).max() < 1e-9
     # at rest the tangent is the linear element matrix
-    rest = co.fd_tangent(es.forces_c, X.copy(), np.broadcast_to(np.eye(3), (E, 3, 3, 3)).copy())
+    rest = co.fd_tangent(es.component_forces, X.copy(), np.broadcast_to(np.eye(3), (E, 3, 3, 3)).copy())
     K = el.to_global(el.expand(Km, Kb), el.frames(X)[0])
     assert np.abs(rest - K).max() <= 1e-7 * np.abs(K).max()
 

@@ -49,7 +49,8 @@ def closest(pt: np.ndarray, q: np.ndarray):
     closest point of the triangle as barycentric weights, the distance to it, the unit vector from it to
     the point, and whether the plane's foot is on the face within ``INSIDE``.  Worked component-first
     (``vec3``)."""
-    P = np.ascontiguousarray(np.moveaxis(pt, -1, 0))                     # (3, ...)
+    pt, q = np.broadcast_arrays(pt[..., None, :], q)                     # the same leading axes for both
+    P = np.ascontiguousarray(np.moveaxis(pt[..., 0, :], -1, 0))          # (3, ...)
     Q = np.ascontiguousarray(np.moveaxis(q, (-1, -2), (0, 1)))           # (3, corner, ...)
     e1, e2 = Q[:, 1] - Q[:, 0], Q[:, 2] - Q[:, 0]
     nrm = vec3.cross(e1, e2)

@@ -67,7 +67,7 @@ class ElementSet:
         R0, _xy, _ = el.frames(x0)
         Xbar = np.einsum("eij,ekj->eki", R0, x0 - x0.mean(axis=1, keepdims=True))             # (E, 3, 3)
         # component-first (``vec3``), broadcasting over (corner, state, element)
-        self.R0T = np.ascontiguousarray(np.transpose(R0, (2, 1, 0)))[:, :, None, None]         # (3, 3, 1, 1, E)
+        self.R0T = np.ascontiguousarray(np.transpose(R0, (2, 1, 0)))[:, :, None]               # (3, 3, 1, E)
         self.Xbar = np.ascontiguousarray(np.transpose(Xbar, (2, 1, 0)))[:, :, None]           # (3, 3, 1, E)
         self.K = K_local                                                                        # (E, 18, 18)
 
@@ -78,10 +78,10 @@ class ElementSet:
         lead, E = xe.shape[:-3], xe.shape[-3]
         x = np.ascontiguousarray(np.transpose(xe.reshape(-1, E, 3, 3), (3, 2, 0, 1)))
         Q = np.ascontiguousarray(np.transpose(Re.reshape(-1, E, 3, 3, 3), (3, 4, 2, 0, 1)))
-        energy, f = self.forces_c(x, Q)
+        energy, f = self.component_forces(x, Q)
         return energy.reshape(*lead, E), np.moveaxis(f, 0, -1).reshape(*lead, E, 18)
 
-    def forces_c(self, x: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def component_forces(self, x: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``forces`` component-first (``vec3``): corners x (coordinate, corner, state, element), rotations
         Q (3, 3, corner, state, element); energy (state, element), force (18, state, element)."""
         E = x.shape[-1]
@@ -90,7 +90,8 @@ class ElementSet:
         r = x - x.mean(axis=1, keepdims=True)
         ubar = vec3.mv(Rc, r) - self.Xbar
         # log(R R_i R0^T) = R log(R_i W) with W = R0^T R (log is isotropic): one product per corner, not two
-        tbar = vec3.mv(Rc, vec3.log_map(vec3.mm(Q, vec3.mm(self.R0T[:, :, 0], R)[:, :, None])))
+        W = vec3.mm(self.R0T, R)
+        tbar = vec3.mv(Rc, vec3.log_map(vec3.mm(Q, W[:, :, None])))
         d = np.transpose(np.concatenate([ubar, tbar]), (2, 3, 1, 0)).reshape(-1, E, 18)
         fl = np.matmul(self.K, d[..., None])[..., 0]
         energy = 0.5 * np.einsum("...i,...i->...", d, fl)
@@ -121,7 +122,9 @@ class SpringSet:
         self.reset()
 
     def _phi(self, xa, xb, Ra, Rb):
-        """Component-first (``vec3``): positions (3, S, P), rotations (3, 3, S, P)."""
+        """The frame F0 (3, 3, 1, P), the relative position r, its components d in the frame, the relative
+        rotation theta and its components phi past the rest rotation; component-first (``vec3``): positions
+        (3, S, P), rotations (3, 3, S, P)."""
         F = np.transpose(self.F, (1, 2, 0))[:, :, None]                      # (3, 3, 1, P)
         r = xb - xa
         d = vec3.mv(F, vec3.mtv(Ra, r))                                       # F0 Ra^T r
@@ -135,10 +138,10 @@ class SpringSet:
         lead, P = xa.shape[:-2], xa.shape[-2]
         x = np.transpose(np.stack([xa, xb], -2).reshape(-1, P, 2, 3), (3, 2, 0, 1))
         Q = np.transpose(np.stack([Ra, Rb], -3).reshape(-1, P, 2, 3, 3), (3, 4, 2, 0, 1))
-        energy, f = self.forces_c(x, Q)
+        energy, f = self.component_forces(x, Q)
         return energy.reshape(*lead, P), np.moveaxis(f, 0, -1).reshape(*lead, P, 12)
 
-    def forces_c(self, x: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def component_forces(self, x: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``forces`` component-first (``vec3``): nodes a, b at x (coordinate, node, state, spring) turned
         by Q (3, 3, node, state, spring); energy (state, spring), force (12, state, spring)."""
         xa, xb, Ra, Rb = x[:, 0], x[:, 1], Q[:, :, 0], Q[:, :, 1]
@@ -154,7 +157,6 @@ class SpringSet:
         g = vec3.mv(Ra, vec3.mtv(F, push))                                    # Ra F0^T kt d
         m = vec3.mv(Ra, vec3.ts_inverse_t(theta, vec3.mtv(F, moment)))        # Ra H^T F0^T moment
         return energy, np.concatenate([-g, vec3.cross(g, r) - m, g, m])
-
 
     def demand(self, push, d, moment, phi) -> np.ndarray:
         """(S, P) the fold rotation (rad) that would store the elastic energy of the crease's bending modes
@@ -191,14 +193,14 @@ def assemble_elements(elements: ElementSet, x: np.ndarray, R: np.ndarray, tangen
     np.add.at(f, dofs.ravel(), elements.forces(xe, Re)[1].ravel())
     if not tangent:
         return f, None
-    Ke = fd_tangent(elements.forces_c, xe, Re)
+    Ke = fd_tangent(elements.component_forces, xe, Re)
     return f, (Ke.ravel(), np.repeat(dofs, 18, 1).ravel(), np.tile(dofs, (1, 18)).ravel())
 
 
 def fd_tangent(force_c, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:
     """(E, n, n) central-difference Jacobian of ``force_c``'s force with respect to each node's position
     and spatial spin, at nodes ``x`` (E, k, 3) turned by ``R`` (E, k, 3, 3), n = 6 k.  ``force_c`` works
-    component-first (an ``ElementSet``'s or ``SpringSet``'s ``forces_c``): the 2 n perturbed states of
+    component-first (an ``ElementSet``'s or ``SpringSet``'s ``component_forces``): the 2 n perturbed states of
     every element go to it together, on its state axis (in batches of about ``BATCH`` element states).
     Symmetrised: at an equilibrium the spin-based tangent of a conservative system is symmetric."""
     E, k = x.shape[:2]

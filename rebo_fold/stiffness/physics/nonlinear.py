@@ -216,7 +216,7 @@ class PathSolver:
             f += fc
         if not tangent:
             return f, None
-        springs = fd_tangent(s.forces_c, np.stack([x[s.pa], x[s.pb]], 1), np.stack([R[s.pa], R[s.pb]], 1))
+        springs = fd_tangent(s.component_forces, np.stack([x[s.pa], x[s.pb]], 1), np.stack([R[s.pa], R[s.pb]], 1))
         K = self._pattern.matrix(np.concatenate([shell[0], springs.ravel()]))
         if contact is not None and len(contact[0]):
             K = K + sp.csr_matrix((contact[0], (contact[1], contact[2])), shape=K.shape)

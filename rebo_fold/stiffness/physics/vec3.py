@@ -4,7 +4,9 @@ matrix field (3, 3, *N) with ``A[i, j]`` its entry (i, j).
 Why: the corotational forces do a few dozen 3x3 operations on every element state, tens of thousands of
 states at a time (``corotational.fd_tangent``).  numpy's batched ``@`` and ``einsum`` over (..., 3, 3)
 stacks loop over the small axes per element; written out component by component, each step is one
-operation over a long contiguous array, 2-3x faster in all.  Trailing shapes broadcast as numpy's do.
+operation over a long contiguous array, 2-3x faster in all.  The trailing shapes broadcast as numpy's do,
+but both operands must have as many trailing axes (pad with None): otherwise a component axis would pair
+with a trailing one.
 """
 
 from __future__ import annotations
