@@ -24,8 +24,9 @@ def main() -> None:
     model = PhysicsModel()
     sheet = model.sheet
     rows = []
-    # 45 deg: no unit snaps back; 25 deg: each unit snaps 10 times on its way to solid (nonlinear.solve(jumps))
-    for beta, level, goal in ((45.0, 1, 60.0), (45.0, 2, 600.0), (25.0, 1, 60.0)):
+    # 45 deg: no unit snaps back; 25 deg: each unit snaps 10 times on its way to solid (nonlinear.solve(jumps));
+    # 20 deg: the largest unit mesh of the law's specimens
+    for beta, level, goal in ((45.0, 1, 60.0), (45.0, 2, 600.0), (35.0, 1, 60.0), (25.0, 1, 60.0), (20.0, 1, 60.0)):
         unit_path.cache_clear()
         t, vt = timed(lambda beta=beta, level=level: virtual_test(calibration.specimen(beta), model, level=level),
                       repeat=1)
