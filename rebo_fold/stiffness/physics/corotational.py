@@ -197,11 +197,11 @@ def assemble_elements(elements: ElementSet, x: np.ndarray, R: np.ndarray, tangen
     return f, (Ke.ravel(), np.repeat(dofs, 18, 1).ravel(), np.tile(dofs, (1, 18)).ravel())
 
 
-def fd_tangent(force_c, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:
-    """(E, n, n) central-difference Jacobian of ``force_c``'s force with respect to each node's position
-    and spatial spin, at nodes ``x`` (E, k, 3) turned by ``R`` (E, k, 3, 3), n = 6 k.  ``force_c`` works
-    component-first (an ``ElementSet``'s or ``SpringSet``'s ``component_forces``): the 2 n perturbed states of
-    every element go to it together, on its state axis (in batches of about ``BATCH`` element states).
+def fd_tangent(component_forces, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:
+    """(E, n, n) central-difference Jacobian of the force with respect to each node's position and spatial
+    spin, at nodes ``x`` (E, k, 3) turned by ``R`` (E, k, 3, 3), n = 6 k.  ``component_forces`` is an
+    ``ElementSet``'s or ``SpringSet``'s: the 2 n perturbed states of every element go to it together, on
+    its state axis (in batches of about ``BATCH`` element states).
     Symmetrised: at an equilibrium the spin-based tangent of a conservative system is symmetric."""
     E, k = x.shape[:2]
     n = 6 * k
@@ -224,6 +224,6 @@ def fd_tangent(force_c, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: fl
                     xs[c, node, j] += sign * h_x
                 else:
                     Rs[:, :, node, j] = turned[:, :, c - 3 + (3 if sign < 0 else 0), node]
-        f = force_c(xs, Rs)[1]                                         # (n, state, E)
+        f = component_forces(xs, Rs)[1]                                # (n, state, E)
         J[:, :, start:stop] = np.transpose((f[:, 0::2] - f[:, 1::2]) / (2 * h[start:stop])[:, None], (2, 0, 1))
     return 0.5 * (J + np.transpose(J, (0, 2, 1)))
