@@ -63,6 +63,8 @@ class ElementSet:
     def __init__(self, X: np.ndarray, tri: np.ndarray, K_local: np.ndarray):
         self.tri = tri
         self.dofs = element_dofs(tri)                                                           # (E, 18)
+        self.rows = np.repeat(self.dofs, 18, 1).ravel()          # the COO positions of their tangent's entries
+        self.cols = np.tile(self.dofs, (1, 18)).ravel()
         x0 = X[tri]
         R0, _xy, _ = el.frames(x0)
         Xbar = np.einsum("eij,ekj->eki", R0, x0 - x0.mean(axis=1, keepdims=True))             # (E, 3, 3)
@@ -194,7 +196,7 @@ def assemble_elements(elements: ElementSet, x: np.ndarray, R: np.ndarray, tangen
     if not tangent:
         return f, None
     Ke = fd_tangent(elements.component_forces, xe, Re)
-    return f, (Ke.ravel(), np.repeat(dofs, 18, 1).ravel(), np.tile(dofs, (1, 18)).ravel())
+    return f, (Ke.ravel(), elements.rows, elements.cols)
 
 
 def fd_tangent(component_forces, x: np.ndarray, R: np.ndarray, h_x: float = 1e-6, h_r: float = 1e-7) -> np.ndarray:

@@ -183,10 +183,9 @@ class PathSolver:
         self.stroke_dir[6 * top + 2] = -1.0                 # compression: the plate moves down
         self._pair_dofs = np.concatenate([6 * system.pa[:, None] + np.arange(6),
                                           6 * system.pb[:, None] + np.arange(6)], 1)
-        shell, pairs = self.elements.dofs, self._pair_dofs
-        self._pattern = _Pattern(np.concatenate([np.repeat(shell, 18, 1).ravel(), np.repeat(pairs, 12, 1).ravel()]),
-                                 np.concatenate([np.tile(shell, (1, 18)).ravel(), np.tile(pairs, (1, 12)).ravel()]),
-                                 6 * self.n)
+        pairs = self._pair_dofs
+        self._pattern = _Pattern(np.concatenate([self.elements.rows, np.repeat(pairs, 12, 1).ravel()]),
+                                 np.concatenate([self.elements.cols, np.tile(pairs, (1, 12)).ravel()]), 6 * self.n)
         self._rest: Any = None                          # relaxation.RestState, once solved
 
     def rest_state(self):
@@ -209,14 +208,15 @@ class PathSolver:
         """Internal force (6N,) and, with ``tangent``, the tangent (6N x 6N, CSR) at state (x, R)."""
         s = self.springs
         f, shell = assemble_elements(self.elements, x, R, tangent)
-        np.add.at(f, self._pair_dofs.ravel(), s.forces(x[s.pa], x[s.pb], R[s.pa], R[s.pb])[1].ravel())
+        xa, xb, Ra, Rb = x[s.pa], x[s.pb], R[s.pa], R[s.pb]
+        np.add.at(f, self._pair_dofs.ravel(), s.forces(xa, xb, Ra, Rb)[1].ravel())
         contact = None
         if self.contact is not None:
             fc, contact = self.contact.forces(x, tangent)
             f += fc
         if not tangent:
             return f, None
-        springs = fd_tangent(s.component_forces, np.stack([x[s.pa], x[s.pb]], 1), np.stack([R[s.pa], R[s.pb]], 1))
+        springs = fd_tangent(s.component_forces, np.stack([xa, xb], 1), np.stack([Ra, Rb], 1))
         K = self._pattern.matrix(np.concatenate([shell[0], springs.ravel()]))
         if contact is not None and len(contact[0]):
             K = K + sp.csr_matrix((contact[0], (contact[1], contact[2])), shape=K.shape)
