@@ -13,13 +13,14 @@ import time
 
 from timing import print_goal_table, timed
 
+from rebo_fold.fe.linear import Factor, _partition, linear_stiffness
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics import calibration
-from rebo_fold.stiffness.physics.assemble import System
-from rebo_fold.stiffness.physics.mesh import build_mesh
-from rebo_fold.stiffness.physics.model import CONVERGED_LEVEL, PhysicsModel, layer_stiffness
-from rebo_fold.stiffness.physics.solve import Factor, _partition, linear_stiffness
-from rebo_fold.stiffness.physics.stroke import physics_force_stroke
+from rebo_fold.stiffness.physics.layer.assemble import System
+from rebo_fold.stiffness.physics.layer.mesh import build_mesh
+from rebo_fold.stiffness.physics.layer.solve import CONVERGED_LEVEL, layer_stiffness
+from rebo_fold.stiffness.physics.layer.stroke import physics_force_stroke
+from rebo_fold.stiffness.physics.model import PhysicsModel
+from rebo_fold.stiffness.physics.sheets import calibration
 
 
 def steps(spec: ReboSpec, level: int, sheet) -> dict[str, float]:
@@ -84,7 +85,7 @@ def main() -> None:
     t, c = timed(lambda: physics_force_stroke(spec, PhysicsModel(sheet=sheet), bifurcation=True), repeat=1)
     rows.append(("  ... with the linearised buckling check", t, 20.0,
                  f"first bifurcation at {c.bifurcation_stroke:.1f} mm"))
-    from rebo_fold.stiffness.physics.nonlinear import path_solve
+    from rebo_fold.stiffness.physics.layer.path import path_solve
 
     for layers, level, stroke in ((1, 1, 9.2), (1, 2, 9.2), (2, 2, 6.0)):
         sp_ = calibration.specimen(45.0).replace(n_layers=layers)
@@ -95,7 +96,7 @@ def main() -> None:
                      f"{stroke:g} mm with ply contact", t, 20.0 if layers == 8 else None,
                      f"{len(pc.points)} steps, reached {pc.reached:.2f} mm, {lim}"))
     try:
-        from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
+        from rebo_fold.stiffness.physics.layer.reference_fe import reference_stiffness
 
         for level in (3, CONVERGED_LEVEL):
             system = System(build_mesh(spec, level), sheet)
@@ -108,14 +109,14 @@ def main() -> None:
     except Exception as exc:                       # the fe extra is optional outside CI
         rows.append((f"OpenSees not run: {exc}", float("nan"), None, ""))
     from rebo_fold.stiffness import design
-    from rebo_fold.stiffness.physics import scaling
+    from rebo_fold.stiffness.physics.design import scaling
 
     model_mod._solve_level.cache_clear()
     scaling._surrogate.cache_clear()
     t, res = timed(lambda: design(3000.0, model=PhysicsModel(sheet=sheet)), repeat=1)
     rows.append((f"design(3000 N/m, physics), cold caches: {len(res.designs)} designs", t, None,
                  f"best {res.best.spec.n_sides} sides, {res.best.stiffness:.0f} N/m"))
-    from rebo_fold.stiffness.physics.condense import condensed_stiffness
+    from rebo_fold.stiffness.physics.layer.condense import condensed_stiffness
 
     for n_layers in (2, 4, 8, 16):
         sp_ = spec.replace(n_layers=n_layers)

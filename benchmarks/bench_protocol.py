@@ -13,9 +13,9 @@ from pathlib import Path
 
 from timing import print_goal_table, timed
 
-from rebo_fold.stiffness.physics import calibration
+from rebo_fold.stiffness.physics.lab.protocol import FIRST_STEP, chain, hookean_fit, unit_path, virtual_test
 from rebo_fold.stiffness.physics.model import PhysicsModel
-from rebo_fold.stiffness.physics.protocol import FIRST_STEP, chain, hookean_fit, unit_path, virtual_test
+from rebo_fold.stiffness.physics.sheets import calibration
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -38,7 +38,7 @@ def main() -> None:
     unit_path.cache_clear()
     t1, one = timed(lambda: unit_path(three.replace(n_layers=1), 1, sheet, 8.8), repeat=1)
     c = chain(one.strokes, one.forces, 3, spread=0.0, force_limit=math.inf)
-    from rebo_fold.stiffness.physics.nonlinear import path_solve
+    from rebo_fold.stiffness.physics.layer.path import path_solve
 
     travel = 3 * 8.8
     t3, full = timed(lambda: path_solve(three, 1, sheet, travel, contact=True, strict=False, steps=60,
@@ -54,8 +54,8 @@ def main() -> None:
                  f"tangent {full.initial_stiffness:.0f} N/m, Hookean K {fit_f.slope:.0f} over {fit_f.fraction:.0%}, "
                  f"first peak {peak_f:.1f} N; chain/full: tangent "
                  f"{one.initial_stiffness / 3 / full.initial_stiffness:.2f}, peak {peak_c / peak_f:.2f}"))
-    from rebo_fold.stiffness.physics.model import _solve_level, layer_stiffness
-    from rebo_fold.stiffness.physics.uncertainty import interval
+    from rebo_fold.stiffness.physics.design.uncertainty import interval
+    from rebo_fold.stiffness.physics.layer.solve import _solve_level, layer_stiffness
 
     spec = calibration.specimen(35.0)
     for level in ("fast", 3):
@@ -64,7 +64,7 @@ def main() -> None:
         t, iv = timed(lambda result=result: interval(result), repeat=1)
         rows.append((f"interval of a K, 8-layer specimen 35 deg, level {level}", t, None,
                      f"+-{iv.total:.0%} ({'levels already solved' if level == 'fast' else 'solves level 2'})"))
-    from rebo_fold.stiffness.physics.nonlinear import path_solver
+    from rebo_fold.stiffness.physics.layer.path import path_solver
 
     for beta in (25.0, 45.0):        # the self-stressed rest state of relaxed creases (r = 0.5), one layer
         solver = path_solver(calibration.specimen(beta).replace(n_layers=1), 1,
@@ -72,7 +72,7 @@ def main() -> None:
         t, rest = timed(solver.rest_state, repeat=1)
         rows.append((f"rest state of relaxed creases, one layer {beta:g} deg, level 1", t, None,
                      f"+{rest.change:.3f} mm, {rest.iterations} Newton iterations"))
-    from rebo_fold.stiffness.physics.worked import cycles
+    from rebo_fold.fe.cycles import cycles
 
     worked = sheet.replace(crease_yield_deg=10.0, crease_softening=0.1)
     for beta in (25.0, 45.0):        # worked creases: two cycles of one layer to a quarter of its travel
@@ -106,7 +106,7 @@ def worked_kit_row(worked) -> tuple:
 
     from rebo_fold import jobs
     from rebo_fold.pattern.spec import ReboSpec
-    from rebo_fold.stiffness.physics.lab import synthetic_record
+    from rebo_fold.stiffness.physics.lab.calibrate import synthetic_record
 
     with tempfile.TemporaryDirectory() as folder:
         files = []

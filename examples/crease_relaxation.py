@@ -6,7 +6,7 @@
 For each of the law's specimens (a20 b6 dz10 n6, 8 layers, beta 20..45 deg) and
 each crease relaxation r (the share of its fold a crease's natural angle has
 opened toward flat, ``Sheet.crease_relaxation``), it solves the self-stressed
-rest state of one layer with ply contact (``stiffness.physics.relaxation``) and
+rest state of one layer with ply contact (``stiffness.physics.layer.relaxation``) and
 reports the 8-layer spring's rest length, the layer's tangent at that state
 over its stress-free tangent on the same mesh, the packaged model's converged
 K times that factor, and K(45)/K(25) for each r.  The paper reports only that
@@ -36,9 +36,9 @@ def main() -> None:
     ap.add_argument("--figure", type=Path, default=ROOT / "docs" / "img" / "crease-relaxation.png")
     args = ap.parse_args()
 
-    from rebo_fold.stiffness.physics.calibration import BETAS, law, specimen
+    from rebo_fold.stiffness.physics.layer.path import path_solver
     from rebo_fold.stiffness.physics.model import PhysicsModel
-    from rebo_fold.stiffness.physics.nonlinear import path_solver
+    from rebo_fold.stiffness.physics.sheets.calibration import BETAS, law, specimen
 
     model = PhysicsModel()
     rows = []

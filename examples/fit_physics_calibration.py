@@ -1,6 +1,6 @@
 """Fit the physics model's two crease constants to the paper's law and write the versioned file.
 
-    python examples/fit_physics_calibration.py            # writes rebo_fold/stiffness/physics/calibration_v1.json
+    python examples/fit_physics_calibration.py            # writes rebo_fold/stiffness/physics/sheets/calibration_v1.json
     python examples/fit_physics_calibration.py --start 0.6 0.04 --evals 30     # refine from a point
     python examples/fit_physics_calibration.py --uncertainty   # the packaged fit's covariance (a minute or two)
 
@@ -14,7 +14,8 @@ import time
 from pathlib import Path
 
 from rebo_fold.outputs import atomic_write
-from rebo_fold.stiffness.physics import calibration
+from rebo_fold.stiffness.physics.lab import law_fit
+from rebo_fold.stiffness.physics.sheets import calibration
 
 
 def main() -> None:
@@ -30,7 +31,7 @@ def main() -> None:
     if args.uncertainty:
         import json
 
-        u = calibration.uncertainty(calibration.load_fit(), log=lambda s: print(s, file=sys.stderr, flush=True))
+        u = law_fit.uncertainty(calibration.load_fit(), log=lambda s: print(s, file=sys.stderr, flush=True))
         path = Path(calibration.__file__).with_name(calibration.UNCERTAINTY_FILE)
         atomic_write(path, (json.dumps(u, indent=2) + "\n").encode())
         print(f"wrote {path}: relative 1-sigma of K {u['relative_sigma']:.1%} at worst")
@@ -39,7 +40,7 @@ def main() -> None:
     kwargs = {"refine": args.evals}
     if args.start:
         kwargs.update(grid_w=(args.start[0],), grid_f=(args.start[1],))
-    fit = calibration.fit(log=lambda s: print(s, file=sys.stderr, flush=True), **kwargs)
+    fit = law_fit.fit(log=lambda s: print(s, file=sys.stderr, flush=True), **kwargs)
     out = Path(calibration.__file__).with_name(calibration.FILE)
     calibration.save_fit(fit, out)
     d = fit.to_dict()

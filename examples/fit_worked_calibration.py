@@ -19,7 +19,7 @@ cannot identify a third constant, and the docs say so.
 
 It writes the data file and the fitted sheet (``examples/sheets/synthetic-paper-worked-v2.toml``,
 for ``--sheet``) and the fit's uncertainty, packaged for the interval every K of that sheet carries
-(``rebo_fold/stiffness/physics/calibration_v2_worked_uncertainty.json``).  Not fitted, and reported as
+(``rebo_fold/stiffness/physics/sheets/calibration_v2_worked_uncertainty.json``).  Not fitted, and reported as
 predictions: the Hookean share of the travel, the
 singles beside the pairs (25, 35, 45 deg: 320, 540, 725 N/m; the 700 N/m 35 deg single is of a second size,
 not modelled here), the
@@ -50,14 +50,14 @@ def main() -> None:
     ap.add_argument("--reuse", type=Path, help="an earlier run's JSON: its fits at the same softening are kept")
     ap.add_argument("--workers", type=int, default=1, help="processes for the virtual tests (each one test)")
     ap.add_argument("--uncertainty", type=Path, default=ROOT / "rebo_fold" / "stiffness" / "physics"
-                    / "calibration_v2_worked_uncertainty.json")
+                    / "sheets" / "calibration_v2_worked_uncertainty.json")
     args = ap.parse_args()
 
     import numpy as np
 
     from rebo_fold.pattern.presets import preset
-    from rebo_fold.stiffness.physics.calibration import BETAS, law, specimen, worked_uncertainty
     from rebo_fold.stiffness.physics.model import PhysicsModel
+    from rebo_fold.stiffness.physics.sheets.calibration import BETAS, law, specimen, worked_uncertainty
 
     base = PhysicsModel().sheet
     target = np.array([law(b) for b in BETAS])
@@ -124,7 +124,7 @@ def main() -> None:
 
 def virtual_k(job) -> tuple[float, float]:
     """One virtual test, (design, sheet, cycle) -> (K N/m, Hookean share)."""
-    from rebo_fold.stiffness.physics import protocol
+    from rebo_fold.stiffness.physics.lab import protocol
     from rebo_fold.stiffness.physics.model import PhysicsModel
 
     design, sheet, cycle = job

@@ -16,13 +16,14 @@ from pathlib import Path
 
 import numpy as np
 
+from rebo_fold.fe.linear import linear_stiffness
 from rebo_fold.outputs import save_figure
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics import calibration, scaling
-from rebo_fold.stiffness.physics.assemble import System
-from rebo_fold.stiffness.physics.mesh import build_mesh
-from rebo_fold.stiffness.physics.model import energy_fractions, layer_stiffness
-from rebo_fold.stiffness.physics.solve import linear_stiffness
+from rebo_fold.stiffness.physics.design import scaling
+from rebo_fold.stiffness.physics.layer.assemble import System
+from rebo_fold.stiffness.physics.layer.mesh import build_mesh
+from rebo_fold.stiffness.physics.layer.solve import energy_fractions, layer_stiffness
+from rebo_fold.stiffness.physics.sheets import calibration
 
 SPECS = {f"specimen {b:g} deg": calibration.specimen(b) for b in calibration.BETAS}
 SPECS["juggler outer (45, a20 b5)"] = calibration.specimen(45.0, base_side=20.0, tuck=5.0)
@@ -174,7 +175,7 @@ def _scaling_part(out, plt) -> None:
 
 def _fe_part() -> None:
     sheet = calibration.load_fit().sheet
-    from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
+    from rebo_fold.stiffness.physics.layer.reference_fe import reference_stiffness
 
     print("\n| beta | a mm | t mm | fast model N/m | ShellDKGT same mesh | ASDShellT3 | level |")
     print("|---|---|---|---|---|---|---|")
@@ -191,7 +192,7 @@ def _fe_part() -> None:
 
 def _roof_part(out, plt, meshes) -> None:
     """The hinged cylindrical roof traced by arc length against Sze, Liu & Lo (2004), Tables 9a and 9d."""
-    from rebo_fold.stiffness.physics.roof import P_MAX, SZE_2004, distance_to_path, roof_path
+    from rebo_fold.fe.roof import P_MAX, SZE_2004, distance_to_path, roof_path
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     print("\n| roof | quarter mesh | first limit load N (Sze) | lowest load past it N (Sze) | C turns back "

@@ -2,7 +2,7 @@
 
 Run: python examples/physics_stroke_study.py [--level 2] [--layers 2] [--betas 25,35,45]
 
-For each cone angle the corotational shell (``stiffness.physics.nonlinear``)
+For each cone angle the corotational shell (``fe.path``)
 is pushed through the stroke under the rig (displacement control, twist held;
 ``--contact`` adds penalty contact between half-layers): it prints the tangent at rest (the
 linear K of the same mesh), the secant F(s)/s at 10, 20 and 25 % of the rest
@@ -19,8 +19,8 @@ import json
 import time
 
 from rebo_fold.outputs import atomic_write
-from rebo_fold.stiffness.physics import calibration
-from rebo_fold.stiffness.physics.nonlinear import path_solve
+from rebo_fold.stiffness.physics.layer.path import path_solve
+from rebo_fold.stiffness.physics.sheets import calibration
 
 FRACTIONS = (0.10, 0.20, 0.25)
 

@@ -17,10 +17,10 @@ SPREADS = (0.0, 0.04, 0.2, 0.5)
 
 
 def main() -> None:
-    from rebo_fold.stiffness.physics.calibration import specimen
+    from rebo_fold.stiffness.physics.lab.protocol import virtual_test
     from rebo_fold.stiffness.physics.model import PhysicsModel
-    from rebo_fold.stiffness.physics.protocol import virtual_test
-    from rebo_fold.stiffness.physics.sheet import load_sheet
+    from rebo_fold.stiffness.physics.sheets.calibration import specimen
+    from rebo_fold.stiffness.physics.sheets.presets import load_sheet
 
     models = {"v1 elastic, first loading": (PhysicsModel(), 1),
               "v2 worked, second loading": (PhysicsModel(sheet=load_sheet(SHEET)), 2)}

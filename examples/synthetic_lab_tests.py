@@ -14,7 +14,7 @@ from pathlib import Path
 
 from rebo_fold.outputs import atomic_write
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics.lab import synthetic_record
+from rebo_fold.stiffness.physics.lab.calibrate import synthetic_record
 
 FACTOR, ENDS = 1.25, 0.5
 HERE = Path(__file__).resolve().parent / "lab_tests"

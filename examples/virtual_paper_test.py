@@ -4,7 +4,7 @@
     python examples/virtual_paper_test.py --level 2       # a finer mesh for the unit paths (slower)
 
 For each specimen (a20 b6 dz10 n6, 8 layers, 0.2 mm, beta 20..45 deg) it runs
-``stiffness.physics.protocol.virtual_test`` with the packaged calibration and
+``stiffness.physics.lab.protocol.virtual_test`` with the packaged calibration and
 prints the law's K, the model's tangent K, the fitted K of the virtual test,
 its Hookean share of the travel and why the record ended; then the ratio
 K(45)/K(25) both ways.  Takes several minutes on two cores (one unit path per
@@ -32,9 +32,9 @@ def main() -> None:
     args = ap.parse_args()
 
     from rebo_fold.pattern.presets import preset
-    from rebo_fold.stiffness.physics.calibration import BETAS, law, specimen
+    from rebo_fold.stiffness.physics.lab.protocol import virtual_test
     from rebo_fold.stiffness.physics.model import PhysicsModel
-    from rebo_fold.stiffness.physics.protocol import virtual_test
+    from rebo_fold.stiffness.physics.sheets.calibration import BETAS, law, specimen
 
     model = PhysicsModel()
     rows, curves = [], {}

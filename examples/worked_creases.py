@@ -5,7 +5,7 @@
 
 For the law's 25 and 45 deg specimens (a20 b6 dz10 n6) and each crease yield
 rotation (``Sheet.crease_yield_deg``; softening 0.1: a tenth of the stiffness
-left past yield, ``stiffness.physics.worked``), it cycles one layer with ply
+left past yield, ``stiffness.physics.layer.worked``), it cycles one layer with ply
 contact (level 1) twice from rest to a share of the travel and back under
 displacement control, and reports for the first and the second loading the
 Hookean K by the virtual test's rule and its share of the travel, and
@@ -41,11 +41,11 @@ def main() -> None:
     args = ap.parse_args()
 
     from rebo_fold.errors import SpecError
-    from rebo_fold.stiffness.physics import protocol
-    from rebo_fold.stiffness.physics.calibration import law, specimen
+    from rebo_fold.fe.cycles import cycles
+    from rebo_fold.stiffness.physics.lab import protocol
+    from rebo_fold.stiffness.physics.layer.path import path_solver
     from rebo_fold.stiffness.physics.model import PhysicsModel
-    from rebo_fold.stiffness.physics.nonlinear import path_solver
-    from rebo_fold.stiffness.physics.worked import cycles
+    from rebo_fold.stiffness.physics.sheets.calibration import law, specimen
 
     base = PhysicsModel().sheet
     rows, curves = [], {}

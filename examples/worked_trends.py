@@ -32,9 +32,9 @@ def main() -> None:
 
     from fit_worked_calibration import run
 
-    from rebo_fold.stiffness.physics.calibration import specimen
     from rebo_fold.stiffness.physics.model import PhysicsModel
-    from rebo_fold.stiffness.physics.sheet import load_sheet
+    from rebo_fold.stiffness.physics.sheets.calibration import specimen
+    from rebo_fold.stiffness.physics.sheets.presets import load_sheet
     from rebo_fold.stiffness.stress import effective_area
 
     ap = argparse.ArgumentParser()

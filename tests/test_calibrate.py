@@ -12,9 +12,10 @@ from typer.testing import CliRunner
 from rebo_fold.cli import app
 from rebo_fold.errors import SpecError
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics.lab import fit_constants, identifiable, read_curve, synthetic_record
+from rebo_fold.stiffness.physics.lab.calibrate import fit_constants, identifiable, synthetic_record
+from rebo_fold.stiffness.physics.lab.records import read_curve
 from rebo_fold.stiffness.physics.model import PhysicsModel
-from rebo_fold.stiffness.physics.sheet import load_sheet
+from rebo_fold.stiffness.physics.sheets.presets import load_sheet
 
 runner = CliRunner()
 BASE = dict(cone_angle=45.0, tuck=6.0)
@@ -76,7 +77,7 @@ def test_calibrate_recovers_the_constants_it_was_given(lab, tmp_path):
     assert all(0 < g < 0.05 for g in sigmas)
     assert sheet.calibration_sigma == ((45.0, pytest.approx(max(sigmas), rel=1e-9)),)
     assert sheet.calibration_loading == 1 and "calibration_relative_sigma = [" in out.read_text()
-    from rebo_fold.stiffness.physics.uncertainty import calibration_share
+    from rebo_fold.stiffness.physics.design.uncertainty import calibration_share
 
     assert calibration_share(sheet, 45.0, loading=1) == pytest.approx(max(sigmas), rel=1e-9)
     assert PhysicsModel(sheet=sheet).interval(spec).calibration is None      # the tangent: not what was fitted
@@ -86,7 +87,7 @@ def test_calibrate_recovers_the_constants_it_was_given(lab, tmp_path):
 def test_a_modulus_fits_spread_is_each_k_s_spread():
     """K is proportional to the modulus factor s, so the covariance carried through the fit's Jacobian gives
     every test the relative standard error of s (to the Jacobian's finite step)."""
-    from rebo_fold.stiffness.physics.lab import _fit_elastic
+    from rebo_fold.stiffness.physics.lab.calibrate import _fit_elastic
 
     strokes = np.linspace(0.0, 5.0, 51)
     kb = np.array([200.0, 400.0, 900.0])                         # N/m: linear records, far below 40 N
@@ -156,7 +157,7 @@ def test_calibrate_finds_the_crease_yield_from_two_cone_angles(worked_lab, tmp_p
 
 
 def test_the_yield_profile_gives_no_standard_error_where_the_grid_cannot_tell():
-    from rebo_fold.stiffness.physics.lab import _GridFit, _yield_profile
+    from rebo_fold.stiffness.physics.lab.calibrate import _GridFit, _yield_profile
 
     km = np.array([100.0, 200.0, 300.0, 400.0])
 
@@ -259,8 +260,8 @@ def test_plan_writes_a_kit_that_identifies_both_constants(tmp_path):
 def test_a_yield_whose_virtual_tests_fail_is_left_out_of_the_search_and_said(monkeypatch, tmp_path):
     """The grid goes on past a yield whose virtual test cannot be solved (the note says which and where it
     stopped); with fewer than two yields solved there is no profile, and one line says so."""
-    from rebo_fold.stiffness.physics import lab as lab_module
-    from rebo_fold.stiffness.physics.solve import SolveError
+    from rebo_fold.fe.linear import SolveError
+    from rebo_fold.stiffness.physics.lab import calibrate as lab_module
 
     strokes = np.linspace(0.0, 5.0, 51)
 

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from rebo_fold.stiffness.physics.continuation import arc_length
+from rebo_fold.fe.continuation import arc_length
 
 A, H, EA = 1.0, 0.5, 1.0          # half span, rise, axial rigidity of each bar
 L0 = math.hypot(A, H)
@@ -77,8 +77,8 @@ def test_the_path_goes_through_the_snap_back_on_the_closed_form(k):
 
 def test_the_shell_path_by_arc_length_is_the_displacement_controlled_one():
     """Before any snap the two methods must find the same equilibria (one layer, level 1, 45 deg)."""
-    from rebo_fold.stiffness.physics.calibration import load_fit, specimen
-    from rebo_fold.stiffness.physics.nonlinear import path_solve
+    from rebo_fold.stiffness.physics.layer.path import path_solve
+    from rebo_fold.stiffness.physics.sheets.calibration import load_fit, specimen
 
     spec, sheet = specimen(45.0, n_layers=1), load_fit().sheet
     arc = path_solve(spec, 1, sheet, 2.0, contact=True, arc=True, steps=8)
@@ -93,7 +93,7 @@ def test_the_shell_path_by_arc_length_is_the_displacement_controlled_one():
 @pytest.fixture(scope="module")
 def roofs():
     """The two roofs on an 8 x 8 quarter (128 triangles) until C is 30 mm down (about 25 s together)."""
-    from rebo_fold.stiffness.physics.roof import roof_path
+    from rebo_fold.fe.roof import roof_path
 
     return {12.7: roof_path(12.7, n=8, steps=20), 6.35: roof_path(6.35, n=8, steps=30)}
 
@@ -103,7 +103,7 @@ def test_the_shell_path_follows_the_hinged_roof_of_sze_2004(roofs, thickness):
     """Every point of the published path (Tables 9a, 9d, up to the 30 mm traced) lies within 2 % of its ranges
     of P and W_C from the traced path: through the 12.7 mm roof's snap-through and the 6.35 mm roof's
     snap-back, where C's deflection itself turns back (which displacement control of C cannot follow)."""
-    from rebo_fold.stiffness.physics.roof import P_MAX, SZE_2004, distance_to_path
+    from rebo_fold.fe.roof import P_MAX, SZE_2004, distance_to_path
 
     path, ref = roofs[thickness], SZE_2004[thickness]
     assert path.stopped == "" and path.deflection[-1] >= 30.0

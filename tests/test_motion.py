@@ -13,7 +13,8 @@ from rebo_fold import jobs
 from rebo_fold.errors import SpecError
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.server import create_app
-from rebo_fold.stiffness.physics.stroke import compressed_state, unit_fields
+from rebo_fold.stiffness.physics.layer.stroke import compressed_state, unit_fields
+from rebo_fold.stiffness.physics.model import DEFAULT_MODEL
 
 SPEC = ReboSpec(cone_angle=35, n_layers=4)
 
@@ -24,7 +25,7 @@ def moving():
 
 
 def test_the_face_energies_add_up_to_the_work_of_the_unit_stroke():
-    field = unit_fields(SPEC, level=2)["single"]
+    field = unit_fields(SPEC, DEFAULT_MODEL, level=2)["single"]
     # at 1 mm the strain energy is F s / 2 = k / 2 (N mm): every triangle and crease counted once
     assert field.face_energy.sum() == pytest.approx(0.5 * field.force_per_mm, rel=1e-9)
     assert (field.face_energy >= 0).all()
@@ -33,7 +34,7 @@ def test_the_face_energies_add_up_to_the_work_of_the_unit_stroke():
 def test_the_shape_at_a_stroke_is_the_linear_compressed_state_at_the_shape_level(moving):
     layer = moving.report["layers"][0]
     at = layer["vertices_mm"] + 1.5 * layer["per_mm"]
-    assert np.allclose(at, compressed_state(SPEC, 1.5, level=2).coords["single"], atol=1e-3)
+    assert np.allclose(at, compressed_state(SPEC, 1.5, DEFAULT_MODEL, level=2).coords["single"], atol=1e-3)
     top = at[:, 2].max() - at[:, 2].min()
     rest = layer["vertices_mm"][:, 2].max() - layer["vertices_mm"][:, 2].min()
     assert rest - top == pytest.approx(1.5, abs=1e-3)                # the plate moved 1.5 mm down

@@ -15,7 +15,8 @@ from rebo_fold.errors import SpecError
 from rebo_fold.jobs.bounds import WorkTooLarge
 from rebo_fold.jobs.inputs import physics_level, stiffness_model
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics.model import PhysicsModel, layer_stiffness
+from rebo_fold.stiffness.physics.layer.solve import layer_stiffness
+from rebo_fold.stiffness.physics.model import PhysicsModel
 
 runner = CliRunner()
 SPEC = ReboSpec(cone_angle=35.0, tuck=6.0, n_layers=2)
@@ -134,8 +135,8 @@ def test_cli_bad_physics_input_is_one_line_and_exit_2(args, start, tmp_path):
 
 
 def test_a_solve_that_fails_is_one_line_naming_the_step(monkeypatch):
-    from rebo_fold.stiffness.physics import model as model_mod
-    from rebo_fold.stiffness.physics.solve import SolveError
+    from rebo_fold.fe.linear import SolveError
+    from rebo_fold.stiffness.physics.layer import solve as model_mod
 
     def failing(*args, **kwargs):
         raise SolveError("nonlinear solve", "no equilibrium at stroke 3.000 mm after 4 step cuts", 2.5)

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from rebo_fold.errors import SpecError
-from rebo_fold.stiffness.physics import crease
-from rebo_fold.stiffness.physics import elements as el
-from rebo_fold.stiffness.physics.sheet import PRESETS, Sheet, load_sheet, resolve_sheet, sheet_preset
+from rebo_fold.fe import creases as crease
+from rebo_fold.fe import elements as el
+from rebo_fold.stiffness.physics.sheets.presets import PRESETS, load_sheet, resolve_sheet, sheet_preset
+from rebo_fold.stiffness.physics.sheets.sheet import Sheet
 
 E, NU, T = 3000.0, 0.3, 0.2
 D = E * T ** 3 / (12 * (1 - NU ** 2))
@@ -113,7 +114,7 @@ def test_strip_in_tension_is_a_bar_EA_over_L():
 
 def test_crease_spring_is_k_delta_theta_and_the_arc_has_its_flat_limits():
     sheet = Sheet(E_MPa=E, nu=NU, thickness=T, crease_width=0.8, crease_factor=0.5)
-    trans, rot = crease.line_stiffness(sheet, np.array([1e-4, 1.0, np.pi]))
+    trans, rot = sheet.crease_law().stiffness(np.array([1e-4, 1.0, np.pi]))
     k = 0.5 * D / 0.8
     assert np.allclose(rot[:, 0], k)                                   # fold: f D / w
     assert trans[0, 2] == pytest.approx(12 * 0.5 * D / 0.8 ** 3, rel=1e-6)     # flat strip, transverse
@@ -164,7 +165,7 @@ def test_importing_the_stiffness_packages_builds_nothing_and_loads_no_engine():
 
 
 def test_a_failed_solve_is_a_spec_error_naming_the_step_and_the_last_converged_stroke():
-    from rebo_fold.stiffness.physics.solve import SolveError
+    from rebo_fold.fe.linear import SolveError
 
     err = SolveError("step 7 of the stroke", "Newton did not converge", last_stroke=12.5)
     assert isinstance(err, SpecError)                       # the CLI prints it as one line and exits 2
@@ -182,7 +183,7 @@ def test_cholmod_solves_as_superlu_does_when_the_fast_extra_is_installed():
     import scipy.sparse as sp
     from optional_parts import module
 
-    from rebo_fold.stiffness.physics.solve import Factor
+    from rebo_fold.fe.linear import Factor
 
     module("cholespy", "cholmod")
     rng = np.random.default_rng(3)

@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 from optional_parts import module
 
+from rebo_fold.fe import elements as el
+from rebo_fold.fe.linear import linear_stiffness
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics import elements as el
-from rebo_fold.stiffness.physics.assemble import System
-from rebo_fold.stiffness.physics.mesh import build_mesh
-from rebo_fold.stiffness.physics.reference_fe import reference_stiffness
-from rebo_fold.stiffness.physics.sheet import Sheet
-from rebo_fold.stiffness.physics.solve import linear_stiffness
+from rebo_fold.stiffness.physics.layer.assemble import System
+from rebo_fold.stiffness.physics.layer.mesh import build_mesh
+from rebo_fold.stiffness.physics.layer.reference_fe import reference_stiffness
+from rebo_fold.stiffness.physics.sheets.sheet import Sheet
 
 ops = module("openseespy.opensees", "fe")
 

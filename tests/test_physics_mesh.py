@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from rebo_fold.errors import SpecError
+from rebo_fold.fe.linear import linear_stiffness
 from rebo_fold.pattern.layout import CLASSES
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics.assemble import Rig, System
-from rebo_fold.stiffness.physics.mesh import build_mesh
-from rebo_fold.stiffness.physics.sheet import Sheet
-from rebo_fold.stiffness.physics.solve import linear_stiffness
+from rebo_fold.stiffness.physics.layer.assemble import Rig, System
+from rebo_fold.stiffness.physics.layer.mesh import build_mesh
+from rebo_fold.stiffness.physics.sheets.sheet import Sheet
 
 SHEET = Sheet(E_MPa=3000.0, nu=0.3, thickness=0.2, crease_width=1.0, crease_factor=0.1)
 

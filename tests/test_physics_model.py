@@ -13,9 +13,10 @@ from rebo_fold.fold3d import fold
 from rebo_fold.pattern.double import DoubleSpec, clearance, required_clearance
 from rebo_fold.pattern.spec import ReboSpec
 from rebo_fold.stiffness import PAPER_LAW, design, force_stroke, predict
-from rebo_fold.stiffness.physics import calibration
-from rebo_fold.stiffness.physics.model import PhysicsModel, layer_stiffness
-from rebo_fold.stiffness.physics.stroke import compressed_state, physics_force_stroke
+from rebo_fold.stiffness.physics.layer.solve import layer_stiffness
+from rebo_fold.stiffness.physics.layer.stroke import compressed_state, physics_force_stroke
+from rebo_fold.stiffness.physics.model import PhysicsModel
+from rebo_fold.stiffness.physics.sheets import calibration
 
 MODEL = PhysicsModel()
 CONVERGENCE_TOL = 0.03
@@ -84,7 +85,7 @@ def test_design_3000_returns_buildable_springs_confirmed_by_the_full_model():
 
 
 def _sheet_of(d):
-    from rebo_fold.stiffness.physics.sheet import PRESETS, resolve_sheet
+    from rebo_fold.stiffness.physics.sheets.presets import PRESETS, resolve_sheet
 
     name = d.flags[0].split()[1]
     assert name in PRESETS

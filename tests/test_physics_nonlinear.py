@@ -12,14 +12,15 @@ from typer.testing import CliRunner
 from rebo_fold import jobs
 from rebo_fold.cli import app
 from rebo_fold.errors import SpecError
-from rebo_fold.stiffness.physics import calibration
-from rebo_fold.stiffness.physics import corotational as co
-from rebo_fold.stiffness.physics import elements as el
-from rebo_fold.stiffness.physics.assemble import System
-from rebo_fold.stiffness.physics.mesh import build_mesh
+from rebo_fold.fe import corotational as co
+from rebo_fold.fe import elements as el
+from rebo_fold.fe.linear import SolveError, linear_stiffness
+from rebo_fold.fe.path import PathSolver
+from rebo_fold.stiffness.physics.layer.assemble import System
+from rebo_fold.stiffness.physics.layer.mesh import build_mesh
+from rebo_fold.stiffness.physics.layer.path import path_solve
 from rebo_fold.stiffness.physics.model import PhysicsModel
-from rebo_fold.stiffness.physics.nonlinear import PathSolver, path_solve
-from rebo_fold.stiffness.physics.solve import SolveError, linear_stiffness
+from rebo_fold.stiffness.physics.sheets import calibration
 
 SHEET = calibration.load_fit().sheet
 LAYER45 = calibration.specimen(45.0).replace(n_layers=1)
@@ -112,7 +113,8 @@ def test_ply_contact_makes_the_solid_rise():
 def test_a_snap_lands_on_the_stable_equilibrium_at_its_stroke():
     """The snap's solver, started from the tangent's prediction 0.5 mm ahead of a converged stroke before
     the limit point, lands on the one stable equilibrium there: displacement control's, to its tolerance."""
-    from rebo_fold.stiffness.physics.nonlinear import RTOL, path_solver
+    from rebo_fold.fe.path import RTOL
+    from rebo_fold.stiffness.physics.layer.path import path_solver
 
     solver = path_solver(LAYER45, 1, SHEET, contact=True)
     plain = solver.solve(2.5, steps=10)
@@ -135,8 +137,8 @@ def test_a_layer_that_snaps_back_is_recorded_through_its_snaps_to_solid():
     stroke (7.74 mm, its plies sliding into contact); with the snaps it reaches solid, each snap at one step
     of stroke onto a stable branch (no negative pivot), a jump of its shape that raises the force by no more
     than 0.1 % past the branch it left, and the one at 7.74 mm a drop of over 1 N."""
-    from rebo_fold.stiffness.physics import nonlinear
-    from rebo_fold.stiffness.physics.nonlinear import path_solver
+    from rebo_fold.fe import path as nonlinear
+    from rebo_fold.stiffness.physics.layer.path import path_solver
 
     layer = calibration.specimen(25.0).replace(n_layers=1)
     curve = path_solver(layer, 1, SHEET, contact=True).solve(8.8, strict=False, steps=40, first_step=8.8e-3,
@@ -157,7 +159,7 @@ def test_a_layer_that_snaps_back_is_recorded_through_its_snaps_to_solid():
 
 
 def test_a_stroke_past_a_snap_is_one_error_naming_the_last_converged_stroke(monkeypatch):
-    from rebo_fold.stiffness.physics import nonlinear
+    from rebo_fold.fe import path as nonlinear
 
     monkeypatch.setattr(nonlinear, "MAX_ITERATIONS", 1)               # Newton cannot converge in one step
     with pytest.raises(SolveError) as e:

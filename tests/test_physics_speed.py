@@ -5,13 +5,13 @@ from __future__ import annotations
 
 import pytest
 
+from rebo_fold.fe.linear import linear_stiffness
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics.assemble import Rig, System
-from rebo_fold.stiffness.physics.condense import Layer, condensed_stiffness
-from rebo_fold.stiffness.physics.mesh import build_mesh
-from rebo_fold.stiffness.physics.model import _solve_level, layer_stiffness
-from rebo_fold.stiffness.physics.sheet import Sheet
-from rebo_fold.stiffness.physics.solve import linear_stiffness
+from rebo_fold.stiffness.physics.layer.assemble import Rig, System
+from rebo_fold.stiffness.physics.layer.condense import Layer, condensed_stiffness
+from rebo_fold.stiffness.physics.layer.mesh import build_mesh
+from rebo_fold.stiffness.physics.layer.solve import _solve_level, layer_stiffness
+from rebo_fold.stiffness.physics.sheets.sheet import Sheet
 
 SHEET = Sheet(E_MPa=3000.0, nu=0.3, thickness=0.2, crease_width=1.0, crease_factor=0.1)
 ROUND_OFF = 1e-9

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from rebo_fold.stiffness.physics.contact import ONSET, PlyContact, closest
+from rebo_fold.fe.contact import ONSET, PenaltyContact, closest
 
 TRI = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
 
@@ -47,7 +47,7 @@ class _Band:
     """The penalty of one node-face pair, its energy written out (what the forces must be the gradient of)."""
 
     def __init__(self, t: float = 0.2, k: float = 5000.0):
-        self.contact = PlyContact.__new__(PlyContact)
+        self.contact = PenaltyContact.__new__(PenaltyContact)
         self.contact.t, self.t, self.k = t, t, k
 
     def energy(self, P: np.ndarray) -> float:
@@ -83,11 +83,12 @@ def test_the_pair_forces_are_the_gradient_of_the_penalty_energy(node):
 def test_the_assembled_tangent_is_the_derivative_of_the_contact_forces_on_a_pressed_layer():
     """A one-layer specimen squashed until its plies overlap: the COO tangent times a random motion is the
     central difference of the assembled forces (every pair's DOFs in their places), and it is symmetric."""
-    from rebo_fold.stiffness.physics.calibration import specimen
-    from rebo_fold.stiffness.physics.mesh import build_mesh
+    from rebo_fold.stiffness.physics.layer.mesh import build_mesh
+    from rebo_fold.stiffness.physics.layer.plies import ply_contact
+    from rebo_fold.stiffness.physics.sheets.calibration import specimen
 
     mesh = build_mesh(specimen(45, n_layers=1), 1)
-    contact = PlyContact(mesh, 0.2)
+    contact = ply_contact(mesh, 0.2)
     z = mesh.xyz[:, 2]
     x = mesh.xyz.copy()
     x[:, 2] = z.min() + (z - z.min()) * 0.015                     # 0.15 mm high: plies pressed together

@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 
 from rebo_fold.cli import app
 from rebo_fold.errors import SpecError
-from rebo_fold.stiffness.physics.protocol import (
+from rebo_fold.stiffness.physics.lab.protocol import (
     DEVIATION,
     R2_MIN,
     UnitCurve,
@@ -270,9 +270,9 @@ def test_the_chain_of_one_layer_units_against_a_full_three_layer_path():
     within 3 %; the chain's Hookean region ends later (about 25 % here), which the docs state."""
     import math
 
-    from rebo_fold.stiffness.physics import calibration
-    from rebo_fold.stiffness.physics.nonlinear import path_solve
-    from rebo_fold.stiffness.physics.protocol import FIRST_STEP
+    from rebo_fold.stiffness.physics.lab.protocol import FIRST_STEP
+    from rebo_fold.stiffness.physics.layer.path import path_solve
+    from rebo_fold.stiffness.physics.sheets import calibration
 
     sheet = calibration.load_fit().sheet
     three = calibration.specimen(45.0).replace(n_layers=3)

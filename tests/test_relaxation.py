@@ -11,9 +11,10 @@ from typer.testing import CliRunner
 
 from rebo_fold.cli import app
 from rebo_fold.errors import SpecError
-from rebo_fold.stiffness.physics.calibration import specimen
-from rebo_fold.stiffness.physics.nonlinear import path_solver
-from rebo_fold.stiffness.physics.sheet import Sheet, load_sheet, resolve_sheet
+from rebo_fold.stiffness.physics.layer.path import path_solver
+from rebo_fold.stiffness.physics.sheets.calibration import specimen
+from rebo_fold.stiffness.physics.sheets.presets import load_sheet, resolve_sheet
+from rebo_fold.stiffness.physics.sheets.sheet import Sheet
 
 runner = CliRunner()
 PAPER = resolve_sheet(None)

@@ -223,7 +223,7 @@ def test_the_same_sweep_on_a_dask_scheduler_and_worker_gives_the_same_table(tmp_
 # -- design's confirmation solves on the same engine ----------------------------------------------------
 
 def test_design_confirms_on_dask_with_the_same_answers_as_in_turn():
-    from rebo_fold.stiffness.physics.designer import DesignSpace, design_physics
+    from rebo_fold.stiffness.physics.design.designer import DesignSpace, design_physics
     from rebo_fold.stiffness.physics.model import PhysicsModel
     from rebo_fold.sweeps.engine import parallel_map
 

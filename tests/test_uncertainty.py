@@ -11,9 +11,7 @@ from typer.testing import CliRunner
 from rebo_fold.cli import app
 from rebo_fold.errors import SpecError
 from rebo_fold.pattern.spec import ReboSpec
-from rebo_fold.stiffness.physics.model import layer_stiffness
-from rebo_fold.stiffness.physics.sheet import sheet_preset
-from rebo_fold.stiffness.physics.uncertainty import (
+from rebo_fold.stiffness.physics.design.uncertainty import (
     MODEL_SCATTER,
     KInterval,
     calibration_share,
@@ -21,6 +19,8 @@ from rebo_fold.stiffness.physics.uncertainty import (
     discretisation_share,
     interval,
 )
+from rebo_fold.stiffness.physics.layer.solve import layer_stiffness
+from rebo_fold.stiffness.physics.sheets.presets import sheet_preset
 
 SPEC = ReboSpec(cone_angle=35.0, tuck=6.0, n_layers=2)
 
@@ -47,7 +47,7 @@ def test_discretisation_is_the_richardson_correction():
 
 
 def test_calibration_comes_with_the_crease_constants_it_was_fitted_for():
-    from rebo_fold.stiffness.physics.calibration import load_uncertainty
+    from rebo_fold.stiffness.physics.sheets.calibration import load_uncertainty
 
     at = load_uncertainty()["relative_sigma_at_law_points"]
     paper = sheet_preset("synthetic-paper-8mil")
@@ -70,7 +70,7 @@ def _summary(yields_rms: dict[float, list[float]]) -> dict:
 
 
 def test_calibration_v2s_term_is_its_factor_and_a_profile_over_the_yields():
-    from rebo_fold.stiffness.physics.calibration import worked_uncertainty
+    from rebo_fold.stiffness.physics.sheets.calibration import worked_uncertainty
 
     best = [0.05, -0.05, 0.05, -0.05, 0.05, -0.05]
     u = worked_uncertainty(_summary({10.0: [0.2] * 6, 20.0: best, 30.0: [0.05, -0.05, 0.05, -0.05, 0.05, 0.25]}))
@@ -92,8 +92,8 @@ def test_calibration_v2s_term_is_its_factor_and_a_profile_over_the_yields():
 def test_calibration_v2s_sheet_gets_v2s_term_and_a_changed_one_none():
     from pathlib import Path
 
-    from rebo_fold.stiffness.physics.calibration import load_worked_uncertainty, worked_uncertainty
-    from rebo_fold.stiffness.physics.sheet import load_sheet
+    from rebo_fold.stiffness.physics.sheets.calibration import load_worked_uncertainty, worked_uncertainty
+    from rebo_fold.stiffness.physics.sheets.presets import load_sheet
 
     root = Path(__file__).resolve().parent.parent
     packaged = load_worked_uncertainty()
@@ -146,7 +146,7 @@ def test_a_lab_sheet_carries_its_own_fits_term_for_the_numbers_its_tests_cover()
         with pytest.raises(SpecError, match=rf"^sheet\.calibration_{key}: .*; try calibration_{key} = "):
             paper.replace(**bad)
     # the sheet at another thickness: the lab measured none of it
-    from rebo_fold.stiffness.physics.model import sheet_for
+    from rebo_fold.stiffness.physics.layer.solve import sheet_for
 
     thicker = sheet_for(ReboSpec(cone_angle=35.0, tuck=6.0, thickness=0.3), lab)
     assert thicker.calibration_sigma == () and calibration_share(thicker, 45.0, 1) != 0.02

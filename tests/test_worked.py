@@ -1,4 +1,4 @@
-"""Worked creases (``stiffness.physics.worked``): the yield law, its memory, and cycles of a real layer."""
+"""Worked creases (``stiffness.physics.layer.worked``): the yield law, its memory, and cycles of a real layer."""
 
 from __future__ import annotations
 
@@ -11,18 +11,24 @@ from typer.testing import CliRunner
 
 from rebo_fold.cli import app
 from rebo_fold.errors import SpecError
-from rebo_fold.stiffness.physics import protocol
-from rebo_fold.stiffness.physics.calibration import specimen
-from rebo_fold.stiffness.physics.corotational import SpringSet
-from rebo_fold.stiffness.physics.nonlinear import path_solver
-from rebo_fold.stiffness.physics.sheet import load_sheet, sheet_preset
-from rebo_fold.stiffness.physics.worked import CreaseLaw, cycles
+from rebo_fold.fe.corotational import SpringSet
+from rebo_fold.fe.creases import ArcCrease, YieldingCrease
+from rebo_fold.fe.cycles import cycles
+from rebo_fold.stiffness.physics.lab import protocol
+from rebo_fold.stiffness.physics.layer.path import path_solver
+from rebo_fold.stiffness.physics.sheets.calibration import specimen
+from rebo_fold.stiffness.physics.sheets.presets import load_sheet, sheet_preset
 
 runner = CliRunner()
+LINEAR = ArcCrease(E_MPa=3000.0, nu=0.3, thickness=0.2, width=0.4, fold_modulus=1.0)   # resultants k d, k phi
+
+
+def _law(yield_rotation, softening):
+    return YieldingCrease(LINEAR, yield_rotation, softening)
 
 
 def test_the_virgin_curve_is_bilinear_and_a_worked_crease_keeps_the_secant():
-    law = CreaseLaw(math.radians(10.0), 0.1)
+    law = _law(math.radians(10.0), 0.1)
     y = law.yield_rotation
     a = np.array([0.5 * y, y, 2 * y, 4 * y])
     assert law.envelope(a) == pytest.approx([0.5 * y, y, 1.1 * y, 1.3 * y])
@@ -47,13 +53,13 @@ def _moment(springs, angle):
 
 def test_a_spring_loads_on_the_virgin_curve_and_reloads_on_the_secant_it_remembers():
     y = math.radians(5.0)
-    springs = _one_spring(CreaseLaw(y, 0.2))
-    elastic = _one_spring(None)
+    springs = _one_spring(_law(y, 0.2))
+    elastic = _one_spring(LINEAR)
     assert _moment(springs, 0.5 * y) == pytest.approx(_moment(elastic, 0.5 * y))       # below yield: elastic
     assert _moment(springs, 3 * y) == pytest.approx(2.0 * (y + 0.2 * 2 * y), rel=1e-9)
     x = np.zeros((1, 3))
     springs.commit(x, x, np.eye(3)[None], _fold(3 * y))
-    assert springs.worked[0] == pytest.approx(3 * y)
+    assert springs.history[0] == pytest.approx(3 * y)
     secant = (y + 0.2 * 2 * y) / (3 * y)
     assert _moment(springs, y) == pytest.approx(secant * _moment(elastic, y), rel=1e-9)   # reloading: softer
     springs.reset()
@@ -101,8 +107,11 @@ def test_a_sheet_file_carries_the_crease_law_and_refuses_a_bad_one(tmp_path):
     good.write_text("E_MPa = 3000\nnu = 0.3\nthickness = 0.2\ncrease_width = 0.4\ncrease_yield_deg = 8\n"
                     "crease_softening = 0.2\n")
     sheet = load_sheet(good)
-    assert CreaseLaw.of(sheet) == CreaseLaw(math.radians(8.0), 0.2)
-    assert CreaseLaw.of(sheet_preset("synthetic-paper-8mil")) is None
+    law = sheet.crease_law()
+    assert isinstance(law, YieldingCrease) and law.keeps_history
+    assert (law.yield_rotation, law.softening) == (pytest.approx(math.radians(8.0)), 0.2)
+    assert law.elastic == ArcCrease(3000.0, 0.3, 0.2, 0.4, sheet.crease_factor * sheet.plate_modulus)
+    assert not sheet_preset("synthetic-paper-8mil").crease_law().keeps_history          # elastic creases
     bad = tmp_path / "bad.toml"
     bad.write_text("E_MPa = 3000\nnu = 0.3\nthickness = 0.2\ncrease_width = 0.4\ncrease_softening = 1.5\n")
     with pytest.raises(SpecError, match=r"sheet\.crease_softening.*outside \[0, 1\]"):
@@ -153,8 +162,8 @@ def test_calibration_v2_reproduces_its_45_degree_law_point():
     """The packaged v2 sheet file is what its data file says was fitted, and gives its K again (1 %)."""
     from pathlib import Path
 
-    from rebo_fold.stiffness.physics.calibration import law
     from rebo_fold.stiffness.physics.model import PhysicsModel
+    from rebo_fold.stiffness.physics.sheets.calibration import law
 
     root = Path(__file__).resolve().parent.parent
     data = json.loads((root / "docs" / "data" / "calibration_v2_worked.json").read_text())
@@ -166,7 +175,7 @@ def test_calibration_v2_reproduces_its_45_degree_law_point():
     assert test.fit.slope == pytest.approx(fit["K_fitted_N_per_m"][-1], rel=0.01)
     assert abs(test.fit.slope / float(law(45.0)) - 1.0) < 0.10
     # its interval carries v2's own calibration term (the loading's), not v1's 11 %
-    from rebo_fold.stiffness.physics.calibration import load_worked_uncertainty
+    from rebo_fold.stiffness.physics.sheets.calibration import load_worked_uncertainty
 
     assert test.interval.calibration == pytest.approx(load_worked_uncertainty()["relative_sigma_at_law_points"]["45"],
                                                       rel=1e-12)

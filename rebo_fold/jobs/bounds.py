@@ -77,7 +77,7 @@ PATH_DOFS = Bound("path-following shell DOFs (mesh nodes x 6 of the layer spec)"
 
 
 def path_dofs(design, level: int) -> int:
-    from ..stiffness.physics.mesh import estimate_nodes
+    from ..stiffness.physics.layer.mesh import estimate_nodes
 
     specs = design.parts().values() if hasattr(design, "parts") else [design]
     return sum(6 * estimate_nodes(s, level) for s in specs)
@@ -88,7 +88,7 @@ def physics_dofs(design, model) -> int:
     levels = getattr(model, "solve_levels", None)
     if levels is None:
         return 0
-    from ..stiffness.physics.mesh import estimate_nodes
+    from ..stiffness.physics.layer.mesh import estimate_nodes
 
     specs = design.parts().values() if hasattr(design, "parts") else [design]
     return sum(6 * estimate_nodes(s, level, seam=model.seam) for s in specs for level in levels())

@@ -43,7 +43,7 @@ def _compressed(design: Design, folded: Any, stroke: float, model: Any, allow_la
 
     from ..errors import SpecError
     from ..pattern.double import DoubleSpec
-    from ..stiffness.physics.stroke import compressed_state
+    from ..stiffness.physics.layer.stroke import compressed_state
     from .inputs import stiffness_model
 
     model = stiffness_model("physics") if model is None else model

@@ -159,8 +159,8 @@ def choice(value: Any, kind: type[C], name: str) -> C:
 
 def physics_level(level: Any) -> int | str:
     """``fast``, ``converged`` or a whole mesh level 1-40 (the physics model's discretisation)."""
-    from ..stiffness.physics.mesh import MAX_LEVEL, MIN_LEVEL
-    from ..stiffness.physics.model import CONVERGED, FAST
+    from ..stiffness.physics.layer.mesh import MAX_LEVEL, MIN_LEVEL
+    from ..stiffness.physics.layer.solve import CONVERGED, FAST
 
     if level is None:
         return FAST
@@ -192,9 +192,9 @@ def stiffness_model(model: Any = None, *, sheet: Any = None, level: Any = None, 
     if calibration is not None:
         raise SpecError("calibration", "fits the law to measured points; the physics model takes a sheet",
                         "sheet = FILE.toml")
-    from ..stiffness.physics.assemble import Rig
+    from ..stiffness.physics.layer.assemble import Rig
     from ..stiffness.physics.model import PhysicsModel
-    from ..stiffness.physics.sheet import resolve_sheet
+    from ..stiffness.physics.sheets.presets import resolve_sheet
 
     rig = Rig(twist=choice(twist, Twist, "twist").value) if twist is not None else Rig()
     return PhysicsModel(sheet=resolve_sheet(sheet), level=physics_level(level), rig=rig)

@@ -32,7 +32,7 @@ def _words(text: Any) -> list[Any]:
 
 def _fit_list(text: str | Sequence[str]) -> tuple[str, ...]:
     """``--fit``'s comma list, checked by the kernel (``lab.check_fit``)."""
-    from ..stiffness.physics.lab import check_fit
+    from ..stiffness.physics.lab.calibrate import check_fit
 
     return check_fit(tuple(_words(text)))
 
@@ -40,11 +40,12 @@ def _fit_list(text: str | Sequence[str]) -> tuple[str, ...]:
 def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[str] = "modulus,ends",
               level: int = 1, name: str | None = None, plot: bool = False, progress=None, cycle: int = 1,
               yields: str | Sequence[float] | None = None) -> JobResult[Any]:
-    """Fit the sheet's constants to force-stroke tests (``stiffness.physics.lab``); the calibrated sheet is
+    """Fit the sheet's constants to force-stroke tests (``stiffness.physics.lab.calibrate``); the calibrated sheet is
     the file of role ``sheet`` (TOML, what ``--sheet FILE`` takes), with ``plot`` 1/K against layers (role
     ``plot``)."""
-    from ..stiffness.physics.lab import calibrate as fit_sheet
-    from ..stiffness.physics.lab import load_tests, sheet_toml
+    from ..stiffness.physics.lab.calibrate import calibrate as fit_sheet
+    from ..stiffness.physics.lab.calibrate import sheet_toml
+    from ..stiffness.physics.lab.records import load_tests
     from ..units import STIFFNESS_UNITS
 
     if not data:
@@ -52,8 +53,9 @@ def calibrate(data: Sequence[Path], *, sheet: Any = None, fit: str | Sequence[st
     fits = _fit_list(fit)
     level = whole(level, "path_level", 1, 6, example=1)
     tests = load_tests([(Path(p), spec_beside(Path(p))) for p in data])
-    from ..stiffness.physics.lab import YIELDS, check_yields
-    from ..stiffness.physics.protocol import MAX_CYCLE
+    from ..stiffness.physics.lab.calibrate import check_yields
+    from ..stiffness.physics.lab.protocol import MAX_CYCLE
+    from ..stiffness.physics.lab.records import YIELDS
 
     cycle = whole(cycle, "cycle", 1, MAX_CYCLE, example=2)
     if yields is not None and "yield" not in fits:
@@ -129,7 +131,7 @@ def _spec_toml(name: str, spec: Any) -> str:
 
 
 def _plan_text(specs: dict[str, Any]) -> str:
-    from ..stiffness.physics.protocol import FORCE_LIMIT_N
+    from ..stiffness.physics.lab.protocol import FORCE_LIMIT_N
 
     rows = "\n".join(f"| {n} | {s.cone_angle:g} | {s.n_layers} | {s.geometry.rest_length:.1f} |"
                      for n, s in specs.items())

@@ -1,7 +1,7 @@
 """``motion``: the spring compressing, for a 3D view that moves.
 
 Each layer's shape at a stroke comes from the physics shell model's linear
-field (``physics.stroke.unit_fields``): vertices at ``rest + s * per_mm``,
+field (``physics.layer.stroke.unit_fields``): vertices at ``rest + s * per_mm``,
 valid while the rotations stay small (``shape.max_stroke_mm``); past that the
 mechanics has not computed a shape and none is drawn.  The strain-energy
 density on each face is the same field's (``s**2`` times the unit value).
@@ -31,9 +31,10 @@ MOTION_UNITS = {"length": "mm", "force": "N", "energy": "mJ (N mm)",
 
 @lru_cache(maxsize=16)
 def _fields(design: Design) -> dict[str, Any]:
-    from ..stiffness.physics.stroke import unit_fields
+    from ..stiffness.physics.layer.stroke import unit_fields
+    from ..stiffness.physics.model import DEFAULT_MODEL
 
-    return unit_fields(design, level=SHAPE_LEVEL)
+    return unit_fields(design, DEFAULT_MODEL, level=SHAPE_LEVEL)
 
 
 def motion(design: Design, *, model: Any = None, stroke: float | None = None, curve_points: int = 101,

@@ -53,7 +53,7 @@ def _protocol(protocol: Any, path: float | None, model: Any, design: Design, uni
     if path is not None:
         raise SpecError("path", "is the plain nonlinear path; protocol runs the whole test, which follows its "
                         "own path", "leave path out with protocol")
-    from ..stiffness.physics.protocol import unit_spec
+    from ..stiffness.physics.lab.protocol import unit_spec
 
     whole(unit_layers, "unit_layers", 1, 40, example=1)
     parts = design.parts().values() if hasattr(design, "parts") else [design]
@@ -94,7 +94,7 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
     on a mesh of ``path_level`` (bounded by ``bounds.PATH_DOFS``): it is then the curve the CSV holds and
     the plot draws over the analytic one, and ``report["curve"]["path"]`` says where it limits or buckles.
     ``protocol="paper"`` (physics model) runs the paper's compression test virtually
-    (``stiffness.physics.protocol``: a chain of ``unit_layers``-layer paths on a mesh of ``path_level``) and
+    (``stiffness.physics.lab.protocol``: a chain of ``unit_layers``-layer paths on a mesh of ``path_level``) and
     reports its fitted K, Hookean share and R^2 under ``report["protocol"]``; its record is then the curve
     the CSV holds and the plot draws.  ``cycle`` (protocol only) is the loading it records: 2 after one
     cycle to solid, which creases that yield (``Sheet.crease_yield_deg``) remember.  ``mount`` (N/m,
@@ -120,7 +120,7 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
         key = "unit_layers" if unit_layers != 1 else "cycle" if cycle != 1 else "mount"
         raise SpecError(key, "sets the virtual test, which only protocol asks for",
                         f"protocol = paper with it, or leave {key} out")
-    from ..stiffness.physics.protocol import MAX_CYCLE
+    from ..stiffness.physics.lab.protocol import MAX_CYCLE
 
     cycle = whole(cycle, "cycle", 1, MAX_CYCLE, example=2)
     if mount is not None:
@@ -160,7 +160,7 @@ def stiffness(design: Design, *, model: Any = None, springs: int = 1, stacked: i
         report["physics"] = model.facts(design)
     test = None
     if protocol is not None:
-        from ..stiffness.physics.protocol import virtual_test
+        from ..stiffness.physics.lab.protocol import virtual_test
 
         test = virtual_test(design, model, level=path_level, unit_layers=unit_layers, cycle=cycle,
                             mount_stiffness=mount)
@@ -200,12 +200,12 @@ def _design_itself(model: Any, target: float, kind: DesignKind, max_cone_angle: 
                    max_diameter: float | None, stroke: float | None, layers: int | None, layer_height: float | None,
                    thickness: float | None, sheets: Sequence[Any] | None, tolerance: float, top: int,
                    map_fn: Any = None) -> Any:
-    """The physics model's own search (``stiffness.physics.designer``): single layers of any sides and sheet."""
+    """The physics model's own search (``stiffness.physics.design.designer``): single layers of any sides and sheet."""
     import dataclasses
 
     from ..stiffness.design import DesignLimits
-    from ..stiffness.physics.designer import DesignSpace
-    from ..stiffness.physics.sheet import resolve_sheet
+    from ..stiffness.physics.design.designer import DesignSpace
+    from ..stiffness.physics.sheets.presets import resolve_sheet
 
     if kind is DesignKind.DOUBLE:
         raise SpecError("kind", "= double: the physics designer proposes single layers (any sides, size and "

@@ -88,7 +88,7 @@ class Design:
     required_clearance: float | None = None
     flags: tuple[str, ...] = ()
     origin: str = "grid"            # which angles came from the grid and which were solved
-    interval: Any = None            # physics designs: the K's interval (stiffness.physics.uncertainty.KInterval)
+    interval: Any = None            # physics designs: the K's interval (stiffness.physics.design.uncertainty.KInterval)
 
     @property
     def error(self) -> float:
@@ -228,7 +228,7 @@ def design(target_N_per_m: float, *, model: StiffnessModel = PAPER_LAW, limits: 
     """Rank the single and double designs that reach ``target_N_per_m`` (see module doc).
 
     A model with its own design space (the physics model) designs itself: see
-    ``stiffness.physics.designer`` (sides, size, layer height, cone angle and sheet)."""
+    ``stiffness.physics.design.designer`` (sides, size, layer height, cone angle and sheet)."""
     if hasattr(model, "design_for"):
         return model.design_for(target_N_per_m, limits=limits, tolerance=tolerance, top=top)
     target = _check_inputs(target_N_per_m, tolerance, grid_step, top, limits, model)

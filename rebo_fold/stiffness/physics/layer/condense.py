@@ -31,11 +31,11 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from ...pattern.spec import ReboSpec
+from ....fe.linear import Factor, SolveError
+from ....pattern.spec import ReboSpec
+from ..sheets.sheet import Sheet
 from .assemble import Rig, System
 from .mesh import build_mesh
-from .sheet import Sheet
-from .solve import Factor, SolveError
 
 
 def _dofs(nodes: np.ndarray) -> np.ndarray:

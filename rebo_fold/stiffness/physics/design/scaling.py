@@ -21,8 +21,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from ...pattern.spec import ReboSpec
-from .sheet import Sheet
+from ....pattern.spec import ReboSpec
+from ..sheets.sheet import Sheet
 
 REFERENCE = dict(n_sides=6, n_layers=8, layer_height=10.0, base_side=20.0, cone_angle=35.0)
 TUCK_RATIO = 0.3
@@ -40,7 +40,7 @@ def reference_spec(sheet: Sheet, **changes) -> ReboSpec:
 def sweep(parameter: str, values: Sequence[float], sheet: Sheet, level="fast", base: ReboSpec | None = None,
           scale_tuck: bool = True) -> np.ndarray:
     """K (N/m) of ``base`` (default: the reference spec) with ``parameter`` set to each value."""
-    from .model import layer_stiffness
+    from ..layer.solve import layer_stiffness
 
     base = base or reference_spec(sheet)
     out = []

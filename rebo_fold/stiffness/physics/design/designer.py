@@ -19,6 +19,7 @@ chooses where to look, and ``origin`` says so.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -27,10 +28,11 @@ from typing import Any
 
 import numpy as np
 
-from ...errors import SpecError
-from ...pattern.spec import BUCKLING_WARN_DEG, ReboSpec
+from ....errors import SpecError
+from ....pattern.spec import BUCKLING_WARN_DEG, ReboSpec
+from ..sheets.presets import PRESETS, resolve_sheet
+from ..sheets.sheet import Sheet
 from .scaling import surrogate_for
-from .sheet import PRESETS, Sheet, resolve_sheet
 
 TOLERANCE = 0.02
 
@@ -81,9 +83,7 @@ class Confirmation:
     target: float
     tolerance: float
     space: DesignSpace
-    level: Any
-    rig: Any
-    seam: bool
+    model: Any                  # the PhysicsModel whose level, rig and seam confirm (its sheet is replaced)
     sheet: Sheet
     n_sides: int
     layer_height: float
@@ -96,12 +96,11 @@ class Confirmation:
 def confirm(job: Confirmation):
     """The candidate's cone angle solved for the target with the full model, its curve checked; a ``Design``,
     or None where it misses the target, has a limit point inside its stroke or too short a stroke."""
-    from ..design import Design
-    from .model import PhysicsModel
-    from .stroke import physics_force_stroke
+    from ...design import Design
+    from ..layer.stroke import physics_force_stroke
 
     sheet, space, target = job.sheet, job.space, job.target
-    m = PhysicsModel(sheet=sheet, level=job.level, rig=job.rig, seam=job.seam)
+    m = dataclasses.replace(job.model, sheet=sheet)
     make = partial(_candidate_spec, job.n_sides, space.n_layers, job.layer_height, job.base_side, job.tuck,
                    sheet.thickness)
     spec = _solve_beta(m, make, job.cone_angle, target, job.tolerance, space, job.slope)
@@ -126,16 +125,15 @@ def confirm(job: Confirmation):
                   origin=f"surrogate shortlist, confirmed by the shell model ({r.method})")
 
 
-def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpace(), tolerance: float = TOLERANCE,
+def design_physics(target: float, *, model, space: DesignSpace = DesignSpace(), tolerance: float = TOLERANCE,
                    top: int = 5, map_fn: Callable | None = None):
     """Rank buildable single springs within ``tolerance`` of ``target`` N/m (see module doc).  ``map_fn``
     (``map(confirm, jobs)``'s shape) runs the confirmation solves, e.g. on Dask (``jobs.design``)."""
-    from ..design import DesignResult, TargetOutOfReach
-    from .model import PhysicsModel
+    from ...design import DesignResult, TargetOutOfReach
 
     if isinstance(target, bool) or not isinstance(target, (int, float)) or not math.isfinite(target) or target <= 0:
         raise SpecError("stiffness", f"= {target!r} must be a positive number of N/m", "stiffness = 1000")
-    base = model or PhysicsModel()
+    base = model
     sheets = [resolve_sheet(s) for s in space.sheets]
     surr = [surrogate_for(s, space.n_layers) for s in sheets]
     c = _candidates(space, sheets)
@@ -164,8 +162,8 @@ def design_physics(target: float, *, model=None, space: DesignSpace = DesignSpac
         args = (c["n_sides"][i], c["base_side"][i], c["layer_height"][i])
         slope = (np.log(sg.predict(*args, b_i + 1.0, space.n_layers)) -
                  np.log(sg.predict(*args, b_i - 1.0, space.n_layers))) / 2.0
-        jobs.append(Confirmation(target=float(target), tolerance=tolerance, space=space, level=base.level,
-                                 rig=base.rig, seam=base.seam, sheet=sheets[int(c["sheet"][i])],
+        jobs.append(Confirmation(target=float(target), tolerance=tolerance, space=space, model=base,
+                                 sheet=sheets[int(c["sheet"][i])],
                                  n_sides=int(c["n_sides"][i]), layer_height=float(c["layer_height"][i]),
                                  base_side=float(c["base_side"][i]), tuck=float(c["tuck"][i]), cone_angle=b_i,
                                  slope=float(slope)))

@@ -19,10 +19,9 @@ translation and the relative rotation log(R_a^T R_b): objective, and at rest
 exactly the linear spring.  At the rest state the tangent is the linear
 stiffness, so the nonlinear solve starts on the small-strain K.  A spring may
 carry a rest rotation (``SpringSet.rest``: a crease whose natural angle has
-relaxed, see ``relaxation``); the folded state is then self-stressed.  A spring
-may also yield (``SpringSet.law``, see ``worked``): its bending modes then keep
-the secant share of their stiffness that the largest demand committed so far
-(``commit``) leaves them.
+relaxed); the folded state is then self-stressed.  What a spring pushes and turns
+back with is its crease law's (``creases``): linear for an elastic crease; a
+law with a memory (a worked crease) takes in each converged state (``commit``).
 
 Units: mm, N, N mm; rotations in radians.
 """
@@ -33,6 +32,7 @@ import numpy as np
 
 from . import elements as el
 from . import vec3
+from .creases import CreaseLaw
 
 EPS_ROT = 1e-8          # below this rotation angle the series forms are used
 BATCH = 20000           # element states per force call of fd_tangent (memory: ~10 kB each)
@@ -112,16 +112,16 @@ class ElementSet:
 
 
 class SpringSet:
-    """Crease springs: zero-length, in the frame of node a rotated with it (see module doc)."""
+    """Crease springs: zero-length, in the frame of node a rotated with it (see module doc); what they push
+    and turn back with is their crease law's (``creases``)."""
 
     def __init__(self, pa: np.ndarray, pb: np.ndarray, frame: np.ndarray, k_trans: np.ndarray, k_rot: np.ndarray,
-                 law=None):
+                 law: CreaseLaw):
         self.pa, self.pb, self.F = pa, pb, frame
         self.kt, self.kr = k_trans, k_rot                    # (P, 3) times the crease length
         self.rest = np.zeros_like(k_rot)                     # (P, 3) rest relative rotation in the frame (rad)
-        self.law = law                                       # worked.CreaseLaw, or None: elastic creases
-        self.worked = np.zeros(len(pa))                      # (P,) largest bending demand so far (rad)
-        self.reset()
+        self.law = law
+        self.history = law.start(len(pa))                    # (P,) what each crease remembers (``creases``)
 
     def _phi(self, xa, xb, Ra, Rb):
         """The frame F0 (3, 3, 1, P), the relative position r, its components d in the frame, the relative
@@ -148,37 +148,21 @@ class SpringSet:
         by Q (3, 3, node, state, spring); energy (state, spring), force (12, state, spring)."""
         xa, xb, Ra, Rb = x[:, 0], x[:, 1], Q[:, :, 0], Q[:, :, 1]
         F, r, d, theta, phi = self._phi(xa, xb, Ra, Rb)
-        push, moment = self.kt.T[:, None] * d, self.kr.T[:, None] * phi
-        bent = 0.5 * (push[1:] * d[1:]).sum(0) + 0.5 * vec3.dot(moment, phi)
-        if self.law is not None:               # a crease that yields: its arc's bending modes soften (``worked``)
-            keep = self.law.secant(np.maximum(self.worked, self.demand(push, d, moment, phi)))
-            push[1:] *= keep
-            moment *= keep
-            bent *= keep
-        energy = 0.5 * push[0] * d[0] + bent
-        g = vec3.mv(Ra, vec3.mtv(F, push))                                    # Ra F0^T kt d
+        push, moment, energy = self.law.resultants(self.kt.T[:, None], self.kr.T[:, None], d, phi, self.history)
+        g = vec3.mv(Ra, vec3.mtv(F, push))                                    # Ra F0^T push
         m = vec3.mv(Ra, vec3.ts_inverse_t(theta, vec3.mtv(F, moment)))        # Ra H^T F0^T moment
         return energy, np.concatenate([-g, vec3.cross(g, r) - m, g, m])
 
-    def demand(self, push, d, moment, phi) -> np.ndarray:
-        """(S, P) the fold rotation (rad) that would store the elastic energy of the crease's bending modes
-        (fold, twist, the arc's opening along chord and bisector): what a worked crease remembers.
-        Component-first, as ``_phi``."""
-        bent = (push[1:] * d[1:]).sum(0) + vec3.dot(moment, phi)
-        return np.sqrt(np.maximum(bent, 0.0) / self.kr[:, 0])
-
     def reset(self) -> None:
-        """Every crease as folded: not yet worked."""
-        if self.law is not None:
-            self.worked = self.law.virgin(len(self.pa))
+        """Every crease as folded: nothing remembered yet."""
+        self.history = self.law.start(len(self.pa))
 
     def commit(self, xa: np.ndarray, xb: np.ndarray, Ra: np.ndarray, Rb: np.ndarray) -> None:
-        """A converged state: each crease remembers the largest bending demand it has been through."""
-        if self.law is not None:
+        """A converged state: a law with a memory (a worked crease) takes it in."""
+        if self.law.keeps_history:
             _, _, d, _, phi = self._phi(xa.T[:, None], xb.T[:, None], np.transpose(Ra, (1, 2, 0))[:, :, None],
                                         np.transpose(Rb, (1, 2, 0))[:, :, None])
-            kt, kr = self.kt.T[:, None], self.kr.T[:, None]
-            self.worked = np.maximum(self.worked, self.demand(kt * d, d, kr * phi, phi)[0])
+            self.history = self.law.commit(self.kt.T[:, None], self.kr.T[:, None], d, phi, self.history)
 
 
 def element_dofs(tri: np.ndarray) -> np.ndarray:

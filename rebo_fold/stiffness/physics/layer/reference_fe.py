@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...errors import SpecError
+from ....errors import SpecError
 from .assemble import System
 
 ELEMENTS = ("ShellDKGT", "ASDShellT3")

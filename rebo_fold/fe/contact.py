@@ -1,8 +1,10 @@
-"""Penalty contact between the plies of neighbouring half-layers as the spring closes.
+"""Penalty contact between the plies of a shell: nodes against faces, as the plies close on each other.
 
-A half-layer's nodes may not come closer than one sheet thickness t to the
-mid-surface of the half-layers above and below it (two half-thicknesses).
-Each node is tested against every face of each neighbour that may be closer
+Which nodes may touch which faces is the caller's rule (``may_touch``: groups of
+nodes, each with the faces it is tested against); nothing here knows what a ply
+is.  A node may not come closer than one sheet thickness t to the mid-surface
+of a face it is tested against (two half-thicknesses).
+Each node is tested against every face of its group that may be closer
 than t (a k-d tree of the current face centroids): its distance to a face is
 the distance to the face's closest point (on the face, or on its nearest edge past it), so the
 distance does not jump where a node slides over a face's edge.  Every face
@@ -12,15 +14,13 @@ the direction from the closest point, with the penalty of the gap g = distance
 stays k, so neither force nor tangent jumps as a node touches.  The reaction
 goes to the face's corners by the closest point's barycentric weights (the
 energy's exact gradient).  k is the through-thickness stiffness of the
-compacted stack, ``STACK_MODULUS_MPA`` x the node's share of the sheet area /
-t, the modulus the stack model of ``stiffness.curve`` uses for the solid.
+compacted stack, ``modulus_MPa`` x the node's share of the sheet area / t.
 The distance is unsigned: to pass through a ply a node would have to cross
 the penalty's whole band of t, some k t = thousands of N per node, where the
 springs carry tens, so no side needs keeping (a side taken at rest was wrong
 for faces that turn towards a node from their other side as the fold closes).
-Nodes closer to a neighbour at rest than ``EXCLUDE`` thicknesses or half an
-element (along their shared crease) are never tested: that closeness is the
-fold itself, whose rounded crease keeps the plies apart there.
+``distance_at_rest`` measures what a rule may use to leave out nodes whose
+closeness at rest is a fold itself.
 
 The tangent of each node-face pair is the derivative of its forces on its four
 points, by central differences of the exact forces (the normal turning with
@@ -33,12 +33,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..curve import STACK_MODULUS_MPA
 from . import vec3
-from .mesh import ShellMesh
 
 NEAREST = 4            # faces each node is tested against at rest (which nodes are on a crease)
-EXCLUDE = 3.0          # thicknesses: nodes this close to a neighbour at rest are on its crease
 INSIDE = 1e-6          # barycentric slack of "the projection is on the face" (the exclusion at rest)
 ONSET = 0.5            # thicknesses over which the penalty's stiffness rises from 0 to k
 STEP = 1e-6            # mm: the central differences of a pair's tangent
@@ -87,35 +84,36 @@ def closest(pt: np.ndarray, q: np.ndarray):
     return signed, np.moveaxis(bary, 0, -1), dist, np.moveaxis(unit, 0, -1), inside
 
 
-class PlyContact:
-    def __init__(self, mesh: ShellMesh, thickness: float, modulus_MPa: float = STACK_MODULUS_MPA):
-        self.mesh, self.t = mesh, float(thickness)
-        # a node's band is its face's band (ring nodes belong to the face that owns them)
-        per_band = 2 * mesh.spec.n_sides + 1
-        self.node_band = mesh.node_face // per_band
-        self.tri_band = mesh.tri_face // per_band
-        p = mesh.xyz[mesh.tri]
+def distance_at_rest(xyz: np.ndarray, tri: np.ndarray, nodes: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Each node's distance to the nearest of its ``NEAREST`` faces (by centroid) it projects onto (inf if
+    none): how a contact rule tells the nodes on a fold from the nodes that may touch."""
+    p = xyz[tri[faces]]
+    _, idx = cKDTree(p.mean(axis=1)).query(xyz[nodes], k=min(NEAREST, len(faces)))
+    signed, _, _, _, inside = closest(xyz[nodes][:, None, :], p[idx.reshape(len(nodes), -1)])
+    return np.where(inside, np.abs(signed), np.inf).min(axis=1)
+
+
+class PenaltyContact:
+    """Contact of the shell ``xyz`` (N, 3) rest nodes, ``tri`` (T, 3): every group of ``may_touch``, a pair
+    (node ids, face ids), has its nodes tested against its faces (see module doc)."""
+
+    def __init__(self, xyz: np.ndarray, tri: np.ndarray, thickness: float, modulus_MPa: float,
+                 may_touch: list[tuple[np.ndarray, np.ndarray]]):
+        self.tri, self.t = tri, float(thickness)
+        self.n_nodes = len(xyz)
+        p = xyz[tri]
         area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-        node_area = np.zeros(mesh.n_nodes)
-        np.add.at(node_area, mesh.tri.ravel(), np.repeat(area / 3.0, 3))
+        node_area = np.zeros(len(xyz))
+        np.add.at(node_area, tri.ravel(), np.repeat(area / 3.0, 3))
         self.k = modulus_MPa * node_area / self.t                       # N/mm per node
-        self.n_bands = 2 * mesh.spec.n_layers
         self.active = 0
-        # the candidates: (node, neighbour band), nodes along the shared crease excluded
-        self.candidates: list[tuple[np.ndarray, int]] = []
-        for b in range(self.n_bands):
-            nodes = np.flatnonzero(self.node_band == b)
-            for nb in (b - 1, b + 1):
-                if 0 <= nb < self.n_bands:
-                    tris = np.flatnonzero(self.tri_band == nb)
-                    keep = self._nearest(mesh.xyz, nodes, tris) > max(EXCLUDE * self.t, 0.5 * mesh.row_height)
-                    self.candidates.append((nodes[keep], nb))
+        self.candidates = list(may_touch)
 
     def _within(self, x: np.ndarray, nodes: np.ndarray, tris: np.ndarray) -> np.ndarray:
         """(node, corner, corner, corner) of every node and face of ``tris`` closer than t: each face within
         t + its circumradius of a node by centroid is tested, so no face closer than t is ever left out (a
         face entering or leaving a fixed number of nearest ones would make the force jump)."""
-        tri = self.mesh.tri[tris]
+        tri = self.tri[tris]
         p = x[tri]
         centre = p.mean(axis=1)
         reach = float(np.linalg.norm(p - centre[:, None], axis=2).max())
@@ -128,14 +126,6 @@ class PlyContact:
         dist = closest(x[node], p[face])[2]
         hit = dist < self.t
         return np.column_stack([node[hit], tri[face[hit]]])
-
-    def _nearest(self, x: np.ndarray, nodes: np.ndarray, tris: np.ndarray) -> np.ndarray:
-        """Each node's distance to the nearest of its NEAREST faces (by centroid) it projects onto (inf if
-        none)."""
-        p = x[self.mesh.tri[tris]]
-        _, idx = cKDTree(p.mean(axis=1)).query(x[nodes], k=min(NEAREST, len(tris)))
-        signed, _, _, _, inside = closest(x[nodes][:, None, :], p[idx.reshape(len(nodes), -1)])
-        return np.where(inside, np.abs(signed), np.inf).min(axis=1)
 
     def _penalty(self, g: np.ndarray, k: np.ndarray) -> np.ndarray:
         """The penalty's force at gap g: 0 for g >= 0, -k g^2 / 2d over the onset d (its stiffness rising
@@ -161,11 +151,11 @@ class PlyContact:
 
     def forces(self, x: np.ndarray, tangent: bool = True):
         """Contact force (6N,) and the tangent's COO entries (values, rows, columns)."""
-        f = np.zeros(6 * self.mesh.n_nodes)
+        f = np.zeros(6 * self.n_nodes)
         pts, ks = [], []
-        for nodes, nb in self.candidates:
+        for nodes, faces in self.candidates:
             if len(nodes):
-                pairs = self._within(x, nodes, np.flatnonzero(self.tri_band == nb))
+                pairs = self._within(x, nodes, faces)
                 pts.append(pairs)
                 ks.append(self.k[pairs[:, 0]])
         points = np.concatenate(pts) if pts else np.zeros((0, 4), dtype=int)

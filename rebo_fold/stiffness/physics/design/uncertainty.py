@@ -75,7 +75,7 @@ def _pct(x: float | None) -> str:
 
 def discretisation_share(result: Any) -> float | None:
     """The Richardson correction's size relative to K, from the levels the result was made of (or one more)."""
-    from .model import _solve_level, richardson
+    from ..layer.solve import _solve_level, richardson
 
     levels = result.levels
     if len(levels) >= 2:
@@ -101,7 +101,7 @@ def calibration_share(sheet: Any, cone_angle: float, loading: int | None = None)
     (the same whatever the cycle); for creases that yield, of the loading its tests recorded (the second and
     later, when that was a later one); None for the rest and for the tangent at rest (about 16 % above the
     records the fit matched)."""
-    from .calibration import has_v1_creases, is_worked_v2, load_uncertainty, load_worked_uncertainty
+    from ..sheets.calibration import has_v1_creases, is_worked_v2, load_uncertainty, load_worked_uncertainty
 
     if sheet.calibration_sigma:
         fitted = sheet.calibration_loading

@@ -28,11 +28,11 @@ from functools import cached_property
 
 import numpy as np
 
-from ...errors import SpecError
-from ...fold3d.mesh import FoldedRebo, fold_layer
-from ...pattern.layout import CLASSES
-from ...pattern.rest_state import rest_state
-from ...pattern.spec import ReboSpec
+from ....errors import SpecError
+from ....fold3d.mesh import FoldedRebo, fold_layer
+from ....pattern.layout import CLASSES
+from ....pattern.rest_state import rest_state
+from ....pattern.spec import ReboSpec
 
 MIN_LEVEL, MAX_LEVEL = 1, 40
 KINDS = ("panel", "fin", "tab")

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .solve import SolveError
+from ....fe.linear import SolveError
 
 FLAT_FOLD = np.pi - 0.05         # rad: a crease folded further than this is a flat (180-degree) fold
 LOAD_STEPS = 8
@@ -58,7 +58,7 @@ def rest_rotations(system, relaxation: float) -> np.ndarray:
 def relaxed_rest(solver, relaxation: float) -> RestState:
     """The rest state of ``solver``'s mesh with its creases relaxed by ``relaxation`` (see module doc)."""
     system = solver.system
-    x, R = system.mesh.xyz.copy(), np.repeat(np.eye(3)[None], solver.n, axis=0)
+    x, R = system.xyz.copy(), np.repeat(np.eye(3)[None], solver.n, axis=0)
     target = rest_rotations(system, relaxation)
     t = solver.stroke_dir
     s = 0.0

@@ -23,19 +23,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ...errors import SpecError
-from ...pattern.double import DoubleSpec
-from ...pattern.spec import ReboSpec
-from ..curve import HOOKEAN_FRACTION, STACK_MODULUS_MPA, ForceStrokeCurve, stack_height
-from ..stress import effective_area
+from ....errors import SpecError
+from ....fe.linear import first_bifurcation, linear_stiffness
+from ....pattern.double import DoubleSpec
+from ....pattern.spec import ReboSpec
+from ...curve import HOOKEAN_FRACTION, STACK_MODULUS_MPA, ForceStrokeCurve, stack_height
+from ...stress import effective_area
 from .assemble import System
 from .mesh import build_mesh
-from .model import PhysicsModel, sheet_for
-from .solve import first_bifurcation, linear_stiffness
+from .solve import sheet_for
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..model import PhysicsModel
 
 LINEAR_ROTATION_LIMIT = 0.1      # rad: beyond it the linear shape is not the spring's
 
@@ -68,19 +71,18 @@ def _parts(design: ReboSpec | DoubleSpec) -> dict[str, ReboSpec]:
     return design.parts() if isinstance(design, DoubleSpec) else {"single": design}
 
 
-def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel | None = None, *,
+def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel, *,
                          bifurcation: bool = False, hookean_fraction: float = HOOKEAN_FRACTION,
                          stack_modulus_MPa: float = STACK_MODULUS_MPA, path: float | None = None,
                          path_level: int = 1) -> PhysicsCurve:
     """The force-stroke curve of a single or double spring from the shell model (see module doc).
     ``path`` (mm) also follows the geometrically nonlinear path with ply contact to that stroke, on a
     mesh of ``path_level`` (``nonlinear.path_solve``; one layer spec: a double is refused)."""
-    model = model or PhysicsModel()
     parts = _parts(design)
     nonlinear = None
     if path is not None:
         from .mesh import check_level
-        from .nonlinear import path_solve
+        from .path import path_solve
 
         if isinstance(design, DoubleSpec):
             raise SpecError("path", "follows the path of one layer spec; a concentric pair is two paths",
@@ -125,7 +127,7 @@ class CompressedState:
     note: str = "linear (small-strain) displacement field of the shell model"
 
 
-def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel | None = None,
+def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel,
                      level: int = 3, nonlinear: bool = False) -> CompressedState:
     """The spring compressed by ``stroke_mm`` on the fold3d mesh (for exporters: mesh and FOLD frames).
     A stroke past the linear field's small-rotation range is refused with that range (``max_stroke``);
@@ -134,7 +136,6 @@ def compressed_state(design: ReboSpec | DoubleSpec, stroke_mm: float, model: Phy
     if isinstance(stroke_mm, bool) or not isinstance(stroke_mm, (int, float)) or not math.isfinite(stroke_mm) \
             or stroke_mm < 0:
         raise SpecError("stroke", f"= {stroke_mm!r} must be a number of mm >= 0", "stroke = 2")
-    model = model or PhysicsModel()
     if nonlinear:
         return _compressed_nonlinear(design, float(stroke_mm), model, level)
     fields = unit_fields(design, model, level)
@@ -161,10 +162,9 @@ class UnitField:
     max_stroke: float           # mm
 
 
-def unit_fields(design: ReboSpec | DoubleSpec, model: PhysicsModel | None = None,
+def unit_fields(design: ReboSpec | DoubleSpec, model: PhysicsModel,
                 level: int = 3) -> dict[str, UnitField]:
     """Each layer's ``UnitField`` from one linear solve of the shell model at mesh ``level``."""
-    model = model or PhysicsModel()
     fields = {}
     for name, spec in _parts(design).items():
         mesh = build_mesh(spec, level, seam=model.seam)
@@ -183,8 +183,8 @@ def unit_fields(design: ReboSpec | DoubleSpec, model: PhysicsModel | None = None
 
 def _compressed_nonlinear(design: ReboSpec | DoubleSpec, stroke_mm: float, model: PhysicsModel,
                           level: int) -> CompressedState:
-    from .contact import PlyContact
-    from .nonlinear import PathSolver
+    from .path import layer_path_solver
+    from .plies import ply_contact
 
     coords, force = {}, 0.0
     for name, spec in _parts(design).items():
@@ -193,7 +193,7 @@ def _compressed_nonlinear(design: ReboSpec | DoubleSpec, stroke_mm: float, model
         if stroke_mm == 0:
             coords[name] = mesh.xyz[mesh.vertex_node]
             continue
-        curve = PathSolver(System(mesh, sheet, model.rig), PlyContact(mesh, sheet.thickness)).solve(stroke_mm)
+        curve = layer_path_solver(System(mesh, sheet, model.rig), ply_contact(mesh, sheet.thickness)).solve(stroke_mm)
         assert curve.xyz is not None
         coords[name] = curve.xyz[mesh.vertex_node]
         force += float(curve.forces[-1])

@@ -1,7 +1,7 @@
-"""Path-following through the stroke: the geometrically nonlinear (corotational) shell under the rig.
+"""Path-following through a stroke: the geometrically nonlinear (corotational) shell under a driven plate.
 
-What is solved: the plate moves the top ring down by the stroke s (displacement
-control, rotations and twist held, the bottom ring held), and at each stroke
+What is solved: a rigid plate moves its nodes by the stroke s along a direction
+(displacement control, their rotations held; the held nodes fixed), and at each stroke
 the equilibrium of the corotational shell and crease springs
 (``corotational``) is found by Newton's method from a tangent predictor.
 Steps grow after easy steps and are cut after failed ones; a stroke that
@@ -18,16 +18,14 @@ first bifurcation (or snap-back) under displacement control; a tangent dF/ds
 falling to zero is a limit point of the force.  The secant stiffness over a
 range is F(s)/s.
 
-A sheet whose creases have relaxed (``Sheet.crease_relaxation``) starts from
-its self-stressed rest state (``relaxation``): the strokes are measured from
-that state's length, and the tangent at rest is the prestressed one.  A sheet
-whose creases yield (``Sheet.crease_yield_deg``, ``worked``) has creases that
-remember how far they were bent: every converged step is committed, and every
-solve starts from creases as folded.
+A solver given a rest-state rule (``rest``: creases whose natural angle has
+relaxed, say) starts from that self-stressed state: the strokes are measured
+from it, and the tangent at rest is the prestressed one.  Creases whose law
+remembers (``creases.YieldingCrease``) take in every converged step, and every
+solve starts from creases as folded (``cycles`` drives a solver through loading,
+unloading and reloading).
 
-Contact between the plies is penalty contact (``contact``): nodes of one
-half-layer against the faces of its neighbours, active when they come closer
-than one sheet thickness.  Units: mm, N, N/m.
+Contact is the caller's ``contact.PenaltyContact`` (or None).  Units: mm, N, N/m.
 """
 
 from __future__ import annotations
@@ -41,12 +39,10 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ...errors import SpecError
+from ..errors import SpecError
 from . import elements as el
-from .assemble import Rig, System
 from .corotational import ElementSet, SpringSet, assemble_elements, exp_map, fd_tangent
-from .solve import SolveError
-from .worked import CreaseLaw
+from .linear import LinearSystem, SolveError
 
 MAX_ITERATIONS = 14
 STALL = 3                    # Newton gives up when its last STALL residuals have not halved the best before them
@@ -161,26 +157,29 @@ class _Pattern:
 
 
 class PathSolver:
-    """The corotational mesh under the rig; ``solve(stroke)`` follows the path (see module doc)."""
+    """The corotational mesh of ``system`` (its elements and crease springs; its own kinematic map is not
+    used), the ``held`` nodes fixed, the ``driven`` nodes on a rigid plate that moves along ``direction``;
+    ``solve(stroke)`` follows the path (see module doc).  ``rest(solver)``, if given, solves the
+    self-stressed rest state the path starts from (once); ``facts`` go first in ``mesh_facts``."""
 
-    def __init__(self, system: System, contact: Any = None):
-        if system.rig != Rig():
-            raise SpecError("rig", "the path-following solve holds the plate's twist and clamps the ends",
-                            "twist = held")
+    def __init__(self, system: LinearSystem, held: np.ndarray, driven: np.ndarray, contact: Any = None, *,
+                 rest: Any = None, facts: dict | None = None, direction: tuple = (0.0, 0.0, -1.0)):
         self.system = system
-        m = system.mesh
-        self.n = m.n_nodes
+        self.n = system.n_nodes
         _R, Km, Kb = system.element_data
-        self.elements = ElementSet(m.xyz, m.tri, el.expand(Km, Kb))
+        self.elements = ElementSet(system.xyz, system.tri, el.expand(Km, Kb))
         self.springs = SpringSet(system.pa, system.pb, system.frame, system.k_trans * system.length[:, None],
-                                 system.k_rot * system.length[:, None], CreaseLaw.of(system.sheet))
+                                 system.k_rot * system.length[:, None], system.lines.law)
         self.contact = contact
-        bottom, top = m.ring(0), m.ring(2 * m.spec.n_layers)
         prescribed = np.zeros((self.n, 6), dtype=bool)
-        prescribed[bottom] = prescribed[top] = True
+        prescribed[held] = prescribed[driven] = True
         self.free = np.flatnonzero(~prescribed.ravel())
         self.stroke_dir = np.zeros(6 * self.n)
-        self.stroke_dir[6 * top + 2] = -1.0                 # compression: the plate moves down
+        for axis, c in enumerate(direction):                # compression: the plate moves down
+            if c:
+                self.stroke_dir[6 * driven + axis] = c
+        self.facts = dict(facts or {})
+        self._rest_rule = rest
         self._pair_dofs = np.concatenate([6 * system.pa[:, None] + np.arange(6),
                                           6 * system.pb[:, None] + np.arange(6)], 1)
         pairs = self._pair_dofs
@@ -189,17 +188,14 @@ class PathSolver:
         self._rest: Any = None                          # relaxation.RestState, once solved
 
     def rest_state(self):
-        """The self-stressed rest state of a sheet with relaxed creases (``relaxation``; solved once), or
-        None when the folded state is stress-free."""
-        r = self.system.sheet.crease_relaxation
-        if r > 0 and self._rest is None:
-            from .relaxation import relaxed_rest
-
-            self._rest = relaxed_rest(self, r)
+        """The self-stressed rest state of the solver's rest rule (solved once), or None when the mesh as
+        given is the stress-free rest state."""
+        if self._rest_rule is not None and self._rest is None:
+            self._rest = self._rest_rule(self)
         return self._rest
 
     def commit(self, x: np.ndarray, R: np.ndarray) -> None:
-        """A converged state: worked creases (``worked``) remember it; elastic ones have nothing to keep."""
+        """A converged state: creases whose law remembers take it in; elastic ones have nothing to keep."""
         s = self.springs
         s.commit(x[s.pa], x[s.pb], R[s.pa], R[s.pb])
 
@@ -256,7 +252,7 @@ class PathSolver:
         self.springs.reset()
         rest = self.rest_state()
         if rest is None:
-            x = self.system.mesh.xyz.copy()
+            x = self.system.xyz.copy()
             R = np.repeat(np.eye(3)[None], self.n, axis=0)
         else:
             x, R = rest.x.copy(), rest.R.copy()
@@ -270,11 +266,11 @@ class PathSolver:
         rest = self.rest_state()
         if rest is None:
             return 0.0, None
-        saved, worked = self.springs.rest, self.springs.worked
+        saved, history = self.springs.rest, self.springs.history
         self.springs.rest = np.zeros_like(saved)
         self.springs.reset()                       # the folded state's creases: stress-free and not yet worked
-        _, K = self.internal(self.system.mesh.xyz, np.repeat(np.eye(3)[None], self.n, axis=0))
-        self.springs.rest, self.springs.worked = saved, worked
+        _, K = self.internal(self.system.xyz, np.repeat(np.eye(3)[None], self.n, axis=0))
+        self.springs.rest, self.springs.history = saved, history
         _, lu, _ = self._factor(K)
         return rest.change, self._reaction_tangent(K, lu) * 1000.0
 
@@ -373,9 +369,8 @@ class PathSolver:
                               designed_stiffness=designed)
 
     def mesh_facts(self) -> dict:
-        """The path's mesh, as every curve reports it."""
-        m = self.system.mesh
-        return {"level": m.level, "nodes": m.n_nodes, "elements": m.n_elements, "dofs": len(self.free)}
+        """The path's mesh, as every curve reports it (the caller's ``facts`` first)."""
+        return {**self.facts, "nodes": self.n, "elements": len(self.system.tri), "dofs": len(self.free)}
 
     def _accept(self, state, s: float):
         """A converged state at stroke ``s``, committed and factored: (x, R, f, K, lu, its StrokePoint)."""
@@ -518,29 +513,4 @@ def _limit_between(a: StrokePoint, b: StrokePoint) -> tuple[float, float]:
     return s, a.force + 0.5 * a.tangent * 1e-3 * (s - a.stroke)
 
 
-def path_solver(spec, level: int, sheet, contact: bool = False) -> PathSolver:
-    """The path solver of one layer spec on a mesh of ``level``, with ply contact when ``contact``."""
-    from .mesh import build_mesh
-
-    system = System(build_mesh(spec, level), sheet)
-    plies = None
-    if contact:
-        from .contact import PlyContact
-
-        plies = PlyContact(system.mesh, sheet.thickness)
-    return PathSolver(system, plies)
-
-
-def path_solve(spec, level: int, sheet, stroke: float, *, steps: int = 20, contact: bool = False,
-               progress=None, max_seconds: float | None = None, strict: bool = True,
-               first_step: float | None = None, arc: bool = False) -> NonlinearCurve:
-    """The nonlinear force-stroke path of one layer spec (see module doc); ``arc`` follows it by arc-length
-    continuation instead (``PathSolver.solve_arc``: past snap-backs; ``steps`` sets the arc step)."""
-    solver = path_solver(spec, level, sheet, contact)
-    if arc:
-        return solver.solve_arc(stroke, steps=steps)
-    return solver.solve(stroke, steps=steps, progress=progress, max_seconds=max_seconds, strict=strict,
-                        first_step=first_step)
-
-
-__all__ = ["NonlinearCurve", "PathSolver", "StrokePoint", "path_solve", "path_solver"]
+__all__ = ["NonlinearCurve", "PathSolver", "StrokePoint", "path_events"]

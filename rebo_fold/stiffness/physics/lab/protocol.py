@@ -52,7 +52,7 @@ from typing import Any
 
 import numpy as np
 
-from ...errors import SpecError
+from ....errors import SpecError
 
 FORCE_LIMIT_N = 40.0       # the paper's test stopped at 40 N or when the layers stacked
 R2_MIN = 0.998             # the fitted stretch is a straight line to this R^2 ...
@@ -299,7 +299,7 @@ class VirtualTest:
     interval: Any = None                 # the K's interval (uncertainty.record_interval)
 
     def to_dict(self) -> dict[str, Any]:
-        from .uncertainty import RECORD_NOTE
+        from ..design.uncertainty import RECORD_NOTE
 
         interval = None if self.interval is None else {**self.interval.to_dict(), "note": RECORD_NOTE}
         return {"protocol": "paper", "force_limit_N": FORCE_LIMIT_N, **self.fit.to_dict(),
@@ -315,7 +315,7 @@ class VirtualTest:
 
 def travel(design) -> float:
     """The test's travel (mm): rest length to solid (the layers stacked)."""
-    from ..curve import stack_height
+    from ...curve import stack_height
 
     first = next(iter(design.parts().values())) if hasattr(design, "parts") else design
     return first.geometry.rest_length - stack_height(design)
@@ -336,11 +336,11 @@ def unit_path(unit, level: int, sheet, travel: float, cycle: int = 1):
     relaxed creases lengthened it by (kept: springs of 2, 4 and 8 layers of one geometry share it).  A
     ``cycle`` > 1 of a sheet whose creases yield is that loading after ``cycle - 1`` cycles to solid
     (``worked.reloaded``); elastic creases repeat their first cycle."""
-    from .nonlinear import path_solver
+    from ..layer.path import path_solver
 
     solver = path_solver(unit, level, sheet, contact=True)
-    if cycle > 1 and solver.springs.law is not None:
-        from .worked import reloaded
+    if cycle > 1 and solver.springs.law.keeps_history:
+        from ..layer.worked import reloaded
 
         return reloaded(solver, travel, cycle, first_step=travel * FIRST_STEP)
     rest = solver.rest_state()
@@ -356,9 +356,10 @@ def virtual_test(design, model=None, *, level: int = 1, unit_layers: int = 1, sp
     ``cycle`` the loading recorded (2: after one cycle to solid, which a sheet whose creases yield remembers)."""
     import time
 
-    from .model import PhysicsModel, sheet_for
-    from .uncertainty import record_interval
-    from .worked import refuse_relaxed
+    from ..design.uncertainty import record_interval
+    from ..layer.solve import sheet_for
+    from ..layer.worked import refuse_relaxed
+    from ..model import PhysicsModel
 
     if mount_stiffness is not None and not (isinstance(mount_stiffness, (int, float)) and mount_stiffness > 0
                                             and math.isfinite(mount_stiffness)):

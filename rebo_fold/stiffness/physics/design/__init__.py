@@ -1,0 +1,1 @@
+"""Intervals and the designer: the interval every physics K carries, scaling laws, inverse design."""
