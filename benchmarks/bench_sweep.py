@@ -26,10 +26,12 @@ from rebo_fold.sweeps.grid import grid_points, parse_axis
 def serial(design, axes, model=None) -> float:
     """The hand-written loop a sweep replaces: jobs.stiffness on every point, one after another."""
     from rebo_fold.errors import SpecError
+    from rebo_fold.jobs.inputs import design_from_dict
+    from rebo_fold.jobs.spring import stiffness
     from rebo_fold.stiffness.model import PAPER_LAW
     from rebo_fold.sweeps.task import Study, design_of, model_of
 
-    study = Study(design, PAPER_LAW if model is None else model)
+    study = Study(design, PAPER_LAW if model is None else model, solve=stiffness, read_design=design_from_dict)
     t = time.perf_counter()
     for p in grid_points([parse_axis(a) for a in axes]):
         try:
@@ -86,8 +88,8 @@ def main() -> None:
         wall = on_cluster(spec, phys_axes, w, model)
         print(f"| local cluster, {w} worker(s) x 1 thread | {wall:.1f} | {s / wall:.2f} |")
 
-    from rebo_fold.stiffness.physics.scaling import surrogate_for
-    from rebo_fold.stiffness.physics.sheet import resolve_sheet
+    from rebo_fold.stiffness.physics.design.scaling import surrogate_for
+    from rebo_fold.stiffness.physics.sheets.presets import resolve_sheet
 
     surrogate_for(resolve_sheet("synthetic-paper-8mil"), 2)
     options = {"model": model, "layers": 2, "sheets": ["synthetic-paper-8mil"]}

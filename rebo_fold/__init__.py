@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+from .version import __version__
 
 if TYPE_CHECKING:  # pragma: no cover
     from . import jobs
@@ -24,6 +24,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .pattern.rest_state import rest_state
     from .pattern.spec import ReboSpec, ThetaRule
 
+# name -> the module that defines it (loaded on first use)
 _EXPORTS = {
     "ReboSpec": "rebo_fold.pattern.spec",
     "ThetaRule": "rebo_fold.pattern.spec",

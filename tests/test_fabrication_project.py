@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from rebo_fold.errors import SpecError
-from rebo_fold.fabrication.parts import resolve_groups
+from rebo_fold.fabrication.kinds import resolve_groups
 from rebo_fold.fabrication.project import load_project, project_from_dict
 
 GOOD = """
@@ -137,7 +137,8 @@ def test_another_module_can_contribute_parts():
     import numpy as np
 
     from rebo_fold.fabrication.bundle import build_bundle
-    from rebo_fold.fabrication.parts import Part, PartGroup, register_part_kind
+    from rebo_fold.fabrication.kinds import register_part_kind
+    from rebo_fold.fabrication.parts import Part, PartGroup
     from rebo_fold.formats.drawing import Drawing, Path2D
     from rebo_fold.formats.layers import Operation
 

@@ -18,6 +18,7 @@ from fastapi.testclient import TestClient
 from typer.testing import CliRunner
 
 from rebo_fold.cli import app as cli_app
+from rebo_fold.cli.serve_cmds import cli_words
 from rebo_fold.server import create_app
 from rebo_fold.server.cache import ResultCache
 
@@ -26,7 +27,7 @@ runner = CliRunner()
 
 @pytest.fixture(scope="module")
 def client():
-    with TestClient(create_app(), base_url="http://127.0.0.1") as c:
+    with TestClient(create_app(cli_words=cli_words), base_url="http://127.0.0.1") as c:
         yield c
 
 

@@ -94,7 +94,7 @@ def dependency_note(exc: BaseException) -> str:
 
 def save_details(exc: BaseException, argv: list[str]) -> Path | None:
     """Write the traceback and the context to a new file; None if no folder will take it."""
-    from .. import __version__
+    from ..version import __version__
 
     text = "".join([
         f"rebo_fold {__version__}, Python {sys.version.split()[0]} on {sys.platform}\n",
@@ -117,7 +117,7 @@ def save_details(exc: BaseException, argv: list[str]) -> Path | None:
 
 def internal_error_line(exc: BaseException, argv: list[str]) -> str:
     """The one line for an unexpected exception (and the details file it names, written now)."""
-    from .. import __version__
+    from ..version import __version__
 
     message = " ".join(str(exc).split()) or "(no message)"
     details = save_details(exc, argv)

@@ -6,7 +6,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 
-from . import UserError, app
+from .app import UserError, app
 
 GRACE_S = 10.0      # how long a stop waits for running jobs before it abandons them
 
@@ -122,6 +122,17 @@ def serve(
         raise typer.Exit(code)
 
 
+def cli_words(exc: Any, command: str) -> str:
+    """The line ``rebo COMMAND`` prints for this refusal (after ``rebo: error:``): what the server's
+    refusals carry as ``cli_text``."""
+    from typer.main import get_command
+
+    from .errors import in_flag_terms
+
+    click_command = getattr(get_command(app), "commands", {}).get(command)
+    return str(in_flag_terms(exc, click_command)) if click_command is not None else str(exc)
+
+
 def _serve_one(listen: Any, grace: float) -> None:
     """One server process on the socket ``listen()`` gives once the app is built, until a stop: Ctrl-C or
     SIGTERM (uvicorn shuts down, then raises the signal again for its caller: both end here)."""
@@ -134,7 +145,7 @@ def _serve_one(listen: Any, grace: float) -> None:
 
     signal.signal(signal.SIGTERM, _stopped)
     try:
-        served = create_app()
+        served = create_app(cli_words=cli_words)
         # uvicorn's own timeout only backs up the grace timer (a job's thread cannot be cancelled anyway)
         config = uvicorn.Config(served, log_level="warning", timeout_graceful_shutdown=math.ceil(grace) + 5)
         stopping_server(config, list(served.state.lanes.values()), grace).run(sockets=[listen()])

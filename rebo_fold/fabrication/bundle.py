@@ -17,8 +17,9 @@ from ..formats.drawing import Drawing
 from ..formats.layers import profile as get_profile
 from ..outputs import OutputSet
 from ..pattern.layout import PRINTED_SIDE_NOTE
+from .kinds import resolve_groups
 from .nesting import Item, Layout, nest
-from .parts import Part, PartGroup, resolve_groups
+from .parts import Part, PartGroup
 from .project import Project
 from .sheet import LABEL_BAND, SheetInfo, sheet_drawing
 

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import textwrap
 
-from .. import __version__
 from ..errors import SpecError
 from ..formats.layers import CUT_ORDER, Operation
 from ..formats.layers import profile as get_profile
 from ..pattern.layout import CLASSES, PRINTED_SIDE_NOTE, CreasePattern
+from ..version import __version__
 
 CLASS_TEXT = {
     "layer": "layer boundary across a panel (larger polygon side)",

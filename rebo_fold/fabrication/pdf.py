@@ -17,9 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
 from ..formats.drawing import Drawing
 from ..formats.layers import CUT_ORDER, PROFILES, Operation
+from ..version import __version__
 from .tiles import Tile, alignment_marks, tile_grid
 
 PT = 72.0 / 25.4            # points per mm

@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
 from ..pattern.layout import PRINTED_SIDE_NOTE, CreasePattern
 from ..tolerances import TOL
+from ..version import __version__
 
 EDGE_CLASS_KEY = "edges_rebo:class"
 OLD_EDGE_CLASS_KEY = "rebo:edges_class"      # rebo_fold 0.1.0 files: read, never written

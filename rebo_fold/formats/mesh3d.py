@@ -21,7 +21,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from .. import __version__
+from ..version import __version__
 
 GLB_SCALE = 1e-3                      # mm -> m
 Z_UP_TO_Y_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])   # rows: new x, y, z

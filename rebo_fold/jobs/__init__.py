@@ -40,12 +40,24 @@ if TYPE_CHECKING:  # pragma: no cover
     from .spring import design, stiffness
     from .study import sweep
 
-# job -> its module (modules are not named after a job, so a job is never shadowed by its module)
+# job -> its module (full names: the import graph sees them; a module is never named after a job)
 _JOBS = {
-    "info": "flat", "presets": "flat", "pattern": "flat", "fold": "folded", "preview": "folded",
-    "stiffness": "spring", "design": "spring", "build": "fabricate", "robot": "hardware",
-    "workspace": "juggler", "trajectory": "juggler", "juggle": "juggler", "sweep": "study",
-    "calibrate": "lab", "calibration_plan": "lab", "motion": "moving",
+    "info": "rebo_fold.jobs.flat",
+    "presets": "rebo_fold.jobs.flat",
+    "pattern": "rebo_fold.jobs.flat",
+    "fold": "rebo_fold.jobs.folded",
+    "preview": "rebo_fold.jobs.folded",
+    "stiffness": "rebo_fold.jobs.spring",
+    "design": "rebo_fold.jobs.spring",
+    "build": "rebo_fold.jobs.fabricate",
+    "robot": "rebo_fold.jobs.hardware",
+    "workspace": "rebo_fold.jobs.juggler",
+    "trajectory": "rebo_fold.jobs.juggler",
+    "juggle": "rebo_fold.jobs.juggler",
+    "sweep": "rebo_fold.jobs.study",
+    "calibrate": "rebo_fold.jobs.lab",
+    "calibration_plan": "rebo_fold.jobs.lab",
+    "motion": "rebo_fold.jobs.moving",
 }
 
 __all__ = ["build", "calibrate", "calibration_plan", "design", "fold", "info", "juggle", "motion", "pattern",
@@ -56,4 +68,4 @@ def __getattr__(name: str) -> Any:
     module = _JOBS.get(name)
     if module is None:
         raise AttributeError(f"module 'rebo_fold.jobs' has no attribute {name!r}")
-    return getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    return getattr(importlib.import_module(module), name)

@@ -113,7 +113,11 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     threads = whole(threads, "threads", 1, 256, example=1)
     if timeout is not None:
         timeout = number(timeout, "timeout", 0.1, 7 * 86400.0, unit="s", example=600)
-    study = Study(base=design, model=PAPER_LAW if model is None else model, timeout=timeout)
+    from .inputs import design_from_dict
+    from .spring import stiffness
+
+    study = Study(base=design, model=PAPER_LAW if model is None else model, solve=stiffness,
+                  read_design=design_from_dict, timeout=timeout)
     if study.kind == "law" and any(n == "sheet" or n in SHEET_FIELDS for n in names):
         raise SpecError("grid", "varies the sheet, which only the physics model has", "model = physics")
     rows = RowStore(store)

@@ -13,8 +13,8 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any, Generic, TypeVar
 
-from .. import __version__
 from ..units import MANIFEST_UNITS
+from ..version import __version__
 
 V = TypeVar("V")
 

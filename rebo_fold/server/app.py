@@ -10,8 +10,8 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
 from starlette.exceptions import HTTPException
 
-from .. import __version__
 from ..errors import SpecError
+from ..version import __version__
 from . import api, page
 from .cache import ResultCache
 from .errors import body, on_http_error, on_request_error, on_spec_error, spec_error_body
@@ -83,12 +83,13 @@ async def _on_busy(request: Any, exc: Exception) -> JSONResponse:
 
 
 def create_app(cache_bytes: int | None = None, lane_slots: dict[str, tuple[int, int]] | None = None,
-               allowed_hosts: tuple[str, ...] = ()) -> FastAPI:
+               allowed_hosts: tuple[str, ...] = (), cli_words: Any = None) -> FastAPI:
     """The rebo_fold web app: the designer page at ``/``, the API under ``/api``, its schema at
     ``/openapi.json`` and an offline Swagger UI at ``/docs``.  It answers requests addressed to the loopback
     names, ``allowed_hosts`` and ``REBO_ALLOWED_HOSTS`` only (``hosts.HostCheck``).  ``lane_slots``
     overrides a lane's (slots, queue) (``lanes.LANES``); the cache holds ``cache_bytes`` (default
-    ``REBO_CACHE_MB`` megabytes, else 256)."""
+    ``REBO_CACHE_MB`` megabytes, else 256).  ``cli_words(exc, command)`` words a refusal as that CLI command
+    would (every refusal's ``cli_text``; ``rebo serve`` passes the CLI's)."""
     import os
 
     from .hosts import HostCheck
@@ -101,6 +102,7 @@ def create_app(cache_bytes: int | None = None, lane_slots: dict[str, tuple[int, 
         cache_bytes = int(float(os.environ.get(CACHE_ENV, DEFAULT_CACHE_MB)) * 2**20)
     app.state.cache = ResultCache(cache_bytes)
     app.state.lanes = lanes(lane_slots)
+    app.state.cli_words = cli_words
     app.add_exception_handler(NoSuchFile, _on_missing_file)
     app.add_exception_handler(Busy, _on_busy)
     app.add_exception_handler(ClientGone, _on_client_gone)

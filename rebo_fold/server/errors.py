@@ -7,8 +7,10 @@
 ``text`` is the toolkit's own line, naming what was wrong as a job names it
 (``parameter``: a spec field such as ``cone_angle``); ``cli_text`` is exactly
 what the matching CLI command prints after ``rebo: error:`` (it names the
-flag, ``--cone-angle``); ``field`` is where it sits in the request body, so
-a page can point at it.
+flag, ``--cone-angle``), when the app was made with the CLI's words
+(``create_app(cli_words=...)``, as ``rebo serve`` does; the server never
+imports the CLI); ``field`` is where it sits in the request body, so a page
+can point at it.
 A request the parser refuses (a string for a number, NaN, a missing or
 unknown field) gets the same shape, with the request's field as parameter.
 """
@@ -58,20 +60,9 @@ def body(parameter: str, message: str, feasible: str | None, field: str | None =
             "feasible": feasible, "text": text}
 
 
-def cli_words(exc: SpecError, command: str | None) -> str:
-    """The line ``rebo COMMAND`` prints for this refusal (after ``rebo: error:``)."""
-    if command is None:
-        return str(exc)
-    from typer.main import get_command
-
-    from ..cli import app
-    from ..cli.errors import in_flag_terms
-
-    click_command = getattr(get_command(app), "commands", {}).get(command)
-    return str(in_flag_terms(exc, click_command)) if click_command is not None else str(exc)
-
-
-def spec_error_body(exc: SpecError, command: str | None = None) -> dict[str, Any]:
+def spec_error_body(exc: SpecError, command: str | None = None, cli_words: Any = None) -> dict[str, Any]:
+    """The refusal's JSON; ``cli_words(exc, command)`` gives its ``cli_text`` (the front end that serves the
+    app says how its commands word a refusal: ``rebo serve`` passes the CLI's), else the toolkit's line."""
     from ..jobs.bounds import WorkTooLarge
 
     message = exc.message
@@ -79,7 +70,8 @@ def spec_error_body(exc: SpecError, command: str | None = None) -> dict[str, Any
     if isinstance(exc, WorkTooLarge):          # in field names, and nothing about --allow-large: never lifted here
         message = exc.field_message
         text = f"{exc.parameter}: {message}" + (f"; try {exc.feasible}" if exc.feasible else "")
-    found = {**body(exc.parameter, message, exc.feasible), "text": text, "cli_text": cli_words(exc, command)}
+    cli_text = cli_words(exc, command) if cli_words and command else str(exc)
+    found = {**body(exc.parameter, message, exc.feasible), "text": text, "cli_text": cli_text}
     return {**found, "errors": [found]}
 
 
@@ -139,7 +131,8 @@ def request_error_body(exc: RequestValidationError) -> dict[str, Any]:
 
 async def on_spec_error(request: Request, exc: Exception) -> JSONResponse:
     assert isinstance(exc, SpecError)
-    return JSONResponse(spec_error_body(exc, command_of(request)), status_code=422)
+    words = getattr(request.app.state, "cli_words", None)
+    return JSONResponse(spec_error_body(exc, command_of(request), words), status_code=422)
 
 
 async def on_request_error(request: Request, exc: Exception) -> JSONResponse:

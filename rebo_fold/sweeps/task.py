@@ -1,7 +1,9 @@
 """One design of a study, solved: a pure function of (study, point) that returns one row.
 
-A worker imports the installed rebo_fold and runs exactly what ``rebo stiffness`` runs
-(``jobs.stiffness``), so a row's K is the command's K.  A design the toolkit refuses is a
+A worker imports the installed rebo_fold and runs exactly what ``rebo stiffness``
+runs: the study carries that job (``Study.solve``, ``jobs.stiffness``) and the spec
+reader (``Study.read_design``), so a row's K is the command's K and this layer
+sits below the jobs.  A design the toolkit refuses is a
 row with the refusal's one line; an unexpected failure is a row too, never a crash of
 the study.  Every row names its model, calibration and validation status.
 """
@@ -15,6 +17,7 @@ import os
 import socket
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -32,10 +35,13 @@ VALIDATION = {
 
 @dataclass(frozen=True)
 class Study:
-    """What every point shares: the base design and the model (with its options)."""
+    """What every point shares: the base design, the model (with its options), and the job that solves a
+    design and the reader that makes one from a spec table (what ``rebo stiffness`` runs and reads)."""
 
     base: Any                  # ReboSpec or DoubleSpec
     model: Any                 # a StiffnessModel (the paper's law, a user calibration, the physics model)
+    solve: Callable[..., Any]  # (design, model=...) -> a JobResult whose report has the prediction and curve
+    read_design: Callable[[dict[str, Any]], Any]    # a spec table -> a validated design
     timeout: float | None = None    # seconds one design may take
 
     @property
@@ -54,8 +60,6 @@ class Study:
 
 def design_of(study: Study, point: dict[str, Any]) -> Any:
     """The study's base design with the point's spec fields set (validated as a spec file is)."""
-    from ..jobs.inputs import design_from_dict
-
     changes = {k: v for k, v in point.items() if k != "sheet" and k not in SHEET_FIELDS}
     data = study.base.to_dict()
     double = "outer" in data
@@ -69,7 +73,7 @@ def design_of(study: Study, point: dict[str, Any]) -> Any:
                             f"{field} without {layer}.")
         else:
             data[field] = value
-    return design_from_dict(data)
+    return study.read_design(data)
 
 
 def model_of(study: Study, point: dict[str, Any]) -> Any:
@@ -77,7 +81,7 @@ def model_of(study: Study, point: dict[str, Any]) -> Any:
     fields = {k: point[k] for k in SHEET_FIELDS if k in point}
     if "sheet" not in point and not fields:
         return study.model
-    from ..stiffness.physics.sheet import resolve_sheet
+    from ..stiffness.physics.sheets.presets import resolve_sheet
 
     sheet = resolve_sheet(point.get("sheet", study.model.sheet)).replace(**fields)
     return dataclasses.replace(study.model, sheet=sheet)
@@ -85,7 +89,7 @@ def model_of(study: Study, point: dict[str, Any]) -> Any:
 
 def key_of(study: Study, point: dict[str, Any]) -> str:
     """A content hash of the design, the model, its calibration and the toolkit version (the store's key)."""
-    from .. import __version__
+    from ..version import __version__
 
     try:
         design = design_of(study, point).to_dict()
@@ -111,11 +115,9 @@ EMPTY = {"stiffness_N_per_m": None, "usable_stroke_mm": None, "first_bifurcation
 
 
 def _solve(study: Study, point: dict[str, Any]) -> dict[str, Any]:
-    from ..jobs import stiffness
-
     design = design_of(study, point)
     model = model_of(study, point)
-    report = stiffness(design, model=model).report
+    report = study.solve(design, model=model).report
     row = {**EMPTY, "stiffness_N_per_m": float(report["prediction"]["stiffness_N_per_m"]),
            "usable_stroke_mm": float(report["curve"]["usable_stroke_mm"])}
     if "physics" in report:
