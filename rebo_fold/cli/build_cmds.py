@@ -7,38 +7,19 @@ from typing import Annotated, Optional
 
 import typer
 
-from . import app
+from .app import app
+from .output import out_folder, print_files, write_bundle
 from .progress import progress
-from .spec_options import (
-    AllowLargeOpt,
-    BaseSideOpt,
-    ConeAngleOpt,
-    ForceOpt,
-    GlueTabOpt,
-    LayerHeightOpt,
-    LayersOpt,
-    PresetOpt,
-    QuietOpt,
-    SidesOpt,
-    SpecFileOpt,
-    ThetaRuleOpt,
-    ThicknessOpt,
-    TuckOpt,
-    out_folder,
-    print_files,
-    write_bundle,
-)
+from .spec_options import AllowLargeOpt, DesignFlags, ForceOpt, QuietOpt, takes_design
 
 
 @app.command()
+@takes_design
 def build(
     project_file: Annotated[Optional[Path], typer.Argument(
         help="Project TOML file (parts, materials, machine, output). Without it, one design from "
              "--preset/--spec/flags.", show_default=False, dir_okay=False)] = None,
-    preset: PresetOpt = None, spec: SpecFileOpt = None,
-    sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
-    cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
-    theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
+    design: DesignFlags = DesignFlags(),
     count: Annotated[int, typer.Option("--count", help="Copies of the design (without a project file).")] = 1,
     bed: Annotated[Optional[str], typer.Option("--bed", help="Bed: laser-600x400, laser-12x24in, hobby-495x279, "
                                                             "a4, letter or WxH in mm.")] = None,
@@ -59,15 +40,11 @@ def build(
     and a manifest (mm)."""
     from .. import jobs
     from ..jobs.fabricate import project_from
-    from ..jobs.inputs import overrides
 
     out_folder(out)
-    project = project_from(project_file, preset=preset, spec_file=spec, count=count, bed=bed, profile=profile,
-                           kerf=kerf, perforate=perforate, margin=margin, gap=gap, paper=paper, overlap=overlap,
-                           formats=fmt, zip=zip_,
-                           changes=overrides(n_sides=sides, n_layers=layers, layer_height=layer_height,
-                                             cone_angle=cone_angle, base_side=base_side, tuck=tuck,
-                                             theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab))
+    project = project_from(project_file, preset=design.preset, spec_file=design.spec, count=count, bed=bed,
+                           profile=profile, kerf=kerf, perforate=perforate, margin=margin, gap=gap, paper=paper,
+                           overlap=overlap, formats=fmt, zip=zip_, changes=dict(design.fields))
     with progress(quiet) as report:
         result = jobs.build(project, progress=report, allow_large=allow_large)
     print_files(result, out, write_bundle(result, out, force), "format")

@@ -7,8 +7,9 @@ from typing import Annotated, Optional
 
 import typer
 
-from . import app
-from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, echo_json, out_folder, print_files, warn, write_bundle
+from .app import app
+from .output import echo_json, out_folder, print_files, warn, write_bundle
+from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt
 
 
 @app.command()
@@ -44,7 +45,7 @@ def calibrate(
     from .. import jobs
     from ..errors import SpecError
     from ..outputs import check_file, write_file
-    from .spec_options import say
+    from .output import say
 
     if plan:
         if data:

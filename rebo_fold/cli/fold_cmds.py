@@ -8,30 +8,10 @@ from typing import Annotated, Optional
 import typer
 
 from ..choices import FoldFormat, Part, View, names
-from . import app
+from .app import app
+from .output import echo_json, out_folder, print_files, warn, write_bundle
 from .progress import progress
-from .spec_options import (
-    AllowLargeOpt,
-    BaseSideOpt,
-    ConeAngleOpt,
-    ForceOpt,
-    GlueTabOpt,
-    LayerHeightOpt,
-    LayersOpt,
-    PresetOpt,
-    QuietOpt,
-    SidesOpt,
-    SpecFileOpt,
-    ThetaRuleOpt,
-    ThicknessOpt,
-    TuckOpt,
-    design,
-    echo_json,
-    out_folder,
-    print_files,
-    warn,
-    write_bundle,
-)
+from .spec_options import AllowLargeOpt, DesignFlags, ForceOpt, QuietOpt, takes_design
 
 PartOpt = Annotated[Part, typer.Option("--part", help="outer, inner or both (both adds the assembly); "
                                                       "single for a one-layer design.")]
@@ -40,11 +20,9 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print the measurements as
 
 
 @app.command("fold")
+@takes_design
 def fold_command(
-    preset: PresetOpt = None, spec: SpecFileOpt = None,
-    sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
-    cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
-    theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
+    design: DesignFlags = DesignFlags(),
     part: PartOpt = Part.BOTH,
     fmt: Annotated[str, typer.Option("--format", help="Comma list of " + ",".join(names(FoldFormat)) + ".")]
         = ",".join(names(FoldFormat)),
@@ -74,8 +52,7 @@ def fold_command(
 
     formats = choice_list(fmt, FoldFormat, "--format")
     out_folder(out)
-    chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-                    base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
+    chosen = design.resolve()
     model = None
     if stroke is not None:
         model = stiffness_model("physics", sheet=sheet, level=level)
@@ -84,7 +61,7 @@ def fold_command(
                         "--stroke 2")
     with progress(quiet) as report:
         result = jobs.fold(chosen, part=part, formats=formats, solid=solid and stroke is None, caps=caps,
-                           preview=preview, stem=preset or "rebo", progress=report, allow_large=allow_large,
+                           preview=preview, stem=design.preset or "rebo", progress=report, allow_large=allow_large,
                            stroke=stroke, model=model, nonlinear=nonlinear)
     warn(result)
     manifest = write_bundle(result, out, force)
@@ -102,11 +79,9 @@ def fold_command(
 
 
 @app.command("preview")
+@takes_design
 def preview_command(
-    preset: PresetOpt = None, spec: SpecFileOpt = None,
-    sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
-    cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
-    theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
+    design: DesignFlags = DesignFlags(),
     part: PartOpt = Part.BOTH,
     views: Annotated[str, typer.Option("--views", help="Comma list of " + ",".join(names(View)) + ".")]
         = ",".join(names(View)),
@@ -119,11 +94,11 @@ def preview_command(
 
     chosen_views = choice_list(views, View, "--views")
     out_folder(out)
-    chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-                    base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
+    chosen = design.resolve()
     with progress(quiet) as report:
         report("folding and drawing")
-        result = jobs.preview(chosen, part=part, views=chosen_views, stem=preset or "rebo", allow_large=allow_large)
+        result = jobs.preview(chosen, part=part, views=chosen_views, stem=design.preset or "rebo",
+                              allow_large=allow_large)
     warn(result)
     manifest = write_bundle(result, out, force)
     f = result.bundle[0]

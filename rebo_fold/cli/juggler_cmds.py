@@ -13,9 +13,10 @@ import typer
 
 from ..choices import Ball, Plane, Separation, TrajectoryKind
 from ..errors import SpecError
-from . import app
+from .app import app
+from .output import echo_json, say
 from .progress import progress
-from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, QuietOpt, echo_json, say
+from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, QuietOpt
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..outputs import JobResult

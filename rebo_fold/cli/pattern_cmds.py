@@ -8,48 +8,23 @@ from typing import Annotated, Optional
 import typer
 
 from ..choices import Part, Profile
-from . import app
+from .app import app
+from .output import echo_json, out_folder, print_files, warn, write_bundle
 from .progress import progress
-from .spec_options import (
-    AllowLargeOpt,
-    BaseSideOpt,
-    ConeAngleOpt,
-    ForceOpt,
-    GlueTabOpt,
-    JsonOpt,
-    LayerHeightOpt,
-    LayersOpt,
-    PresetOpt,
-    QuietOpt,
-    SidesOpt,
-    SpecFileOpt,
-    ThetaRuleOpt,
-    ThicknessOpt,
-    TuckOpt,
-    design,
-    echo_json,
-    out_folder,
-    print_files,
-    warn,
-    write_bundle,
-)
+from .spec_options import AllowLargeOpt, DesignFlags, ForceOpt, JsonOpt, QuietOpt, takes_design
 
 
 @app.command()
+@takes_design
 def info(
-    preset: PresetOpt = None, spec: SpecFileOpt = None,
-    sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
-    cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
-    theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
+    design: DesignFlags = DesignFlags(),
     as_json: JsonOpt = False,
 ) -> None:
     """Print every derived quantity of a design (mm, degrees)."""
     from .. import jobs
     from ..formats.text import format_report
 
-    result = jobs.info(design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height,
-                              cone_angle=cone_angle, base_side=base_side, tuck=tuck, theta_rule=theta_rule,
-                              thickness=thickness, glue_tab=glue_tab))
+    result = jobs.info(design.resolve())
     warn(result)
     if as_json:
         echo_json(result.report)
@@ -74,11 +49,9 @@ def presets(as_json: JsonOpt = False) -> None:
 
 
 @app.command()
+@takes_design
 def pattern(
-    preset: PresetOpt = None, spec: SpecFileOpt = None,
-    sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
-    cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
-    theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
+    design: DesignFlags = DesignFlags(),
     part: Annotated[Part, typer.Option("--part", help="Which layers.")] = Part.BOTH,
     fmt: Annotated[str, typer.Option("--format", help="Comma list of svg,dxf,fold,png.")] = "svg,dxf,fold",
     profile: Annotated[Profile, typer.Option("--profile", help="Colour/line profile of SVG and DXF.")] = Profile.LASER,
@@ -101,13 +74,12 @@ def pattern(
     from ..jobs.inputs import choice_list, cut_bridge
 
     out_folder(out)
-    chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-                    base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
+    chosen = design.resolve()
     formats = choice_list(fmt, PatternFormat, "--format") + ([PatternFormat.PNG] if preview else [])
     options = drawing_options(kerf=kerf, margin=margin, perforation=cut_bridge(perforate), label=label,
                               glue_marks=glue_marks)
     with progress(quiet) as report:
         result = jobs.pattern(chosen, part=part, formats=formats, profile=profile, options=options,
-                              stem=preset or "rebo", progress=report, allow_large=allow_large)
+                              stem=design.preset or "rebo", progress=report, allow_large=allow_large)
     warn(result)
     print_files(result, out, write_bundle(result, out, force), "format", "part")

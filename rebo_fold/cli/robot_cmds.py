@@ -8,9 +8,10 @@ from typing import Annotated, Any, Optional
 import typer
 
 from ..errors import SpecError
-from . import app
+from .app import app
+from .output import out_folder, print_files, say, write_bundle
 from .progress import progress
-from .spec_options import ForceOpt, QuietOpt, out_folder, print_files, say, write_bundle
+from .spec_options import ForceOpt, QuietOpt
 
 
 def _opt(flag: str, text: str, **kw: Any):

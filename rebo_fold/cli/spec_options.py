@@ -1,21 +1,24 @@
-"""The flags every command that takes a REBO design shares, and the CLI's small shared helpers.
+"""The flags every command that takes a REBO design shares, said once.
 
 A design comes from ``--spec FILE.toml`` or ``--preset NAME`` (default: the
 paper's juggler outer layer), then any spec flag overrides it; see
-``jobs.inputs.resolve_design``.
+``jobs.inputs.resolve_design``.  A command gets all of those flags, said once
+here, by taking a ``design: DesignFlags`` parameter and the ``@takes_design``
+decorator: a new spec field is one line of ``SPEC_FLAGS``.
 """
 
 from __future__ import annotations
 
+import functools
+import inspect
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Optional
+from typing import Annotated, Any, Optional
 
 import typer
 
 from ..pattern.spec import ThetaRule
-
-if TYPE_CHECKING:  # pragma: no cover
-    from ..outputs import JobResult
 
 PresetOpt = Annotated[Optional[str], typer.Option("--preset", help="Built-in design (see `rebo presets`).")]
 SpecFileOpt = Annotated[Optional[Path], typer.Option(
@@ -36,48 +39,49 @@ QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar (
 AllowLargeOpt = Annotated[bool, typer.Option("--allow-large", help="Run work beyond the size bounds (slow).")]
 
 
-def out_folder(out: Path | None) -> None:
-    """Refuse an --out that cannot be made before any work is done."""
-    from ..outputs import check_folder
-
-    if out is not None:
-        check_folder(out)
-
-
-def design(preset: str | None, spec: Path | None, **fields: Any) -> Any:
-    """The design from --preset/--spec and the spec flags given (None = not given)."""
-    from ..jobs.inputs import overrides, resolve_design
-
-    return resolve_design(preset, spec, overrides(**fields))
+# (parameter, spec field, option): the spec flags of every command that takes a design, in --help's order
+SPEC_FLAGS: tuple[tuple[str, str, Any], ...] = (
+    ("sides", "n_sides", SidesOpt), ("layers", "n_layers", LayersOpt), ("layer_height", "layer_height", LayerHeightOpt),
+    ("cone_angle", "cone_angle", ConeAngleOpt), ("base_side", "base_side", BaseSideOpt), ("tuck", "tuck", TuckOpt),
+    ("theta_rule", "theta_rule", ThetaRuleOpt), ("thickness", "thickness", ThicknessOpt),
+    ("glue_tab", "glue_tab", GlueTabOpt),
+)
 
 
-def say(text: str) -> None:
-    """A progress line on stderr."""
-    typer.echo(f"rebo: {text}", err=True)
+@dataclass(frozen=True)
+class DesignFlags:
+    """What a command was given of its design: ``--preset``, ``--spec`` and the spec fields set by a flag."""
+
+    preset: str | None = None
+    spec: Path | None = None
+    fields: Mapping[str, Any] = field(default_factory=dict)     # spec field -> value, only the flags given
+
+    def resolve(self) -> Any:
+        """The design (a ReboSpec or DoubleSpec), validated; a SpecError naming the flag otherwise."""
+        from ..jobs.inputs import resolve_design
+
+        return resolve_design(self.preset, self.spec, dict(self.fields))
 
 
-def warn(result: JobResult[Any]) -> None:
-    """Each of a job's warnings, one stderr line each."""
-    for w in result.warnings:
-        typer.echo(f"rebo: warning: {w}", err=True)
+def takes_design(command: Callable[..., Any]) -> Callable[..., Any]:
+    """Give ``command`` the design flags (``--preset``, ``--spec`` and ``SPEC_FLAGS``) where its ``design``
+    parameter stands; it is called with ``design=DesignFlags(...)`` of what was typed."""
+    signature = inspect.signature(command)
+    flags = [inspect.Parameter("preset", inspect.Parameter.KEYWORD_ONLY, default=None, annotation=PresetOpt),
+             inspect.Parameter("spec", inspect.Parameter.KEYWORD_ONLY, default=None, annotation=SpecFileOpt)]
+    flags += [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=option)
+              for name, _, option in SPEC_FLAGS]
+    params: list[inspect.Parameter] = []
+    for p in signature.parameters.values():
+        params += flags if p.name == "design" else [p.replace(kind=inspect.Parameter.KEYWORD_ONLY)]
 
+    @functools.wraps(command)
+    def run(**typed: Any) -> Any:
+        given = {f: typed.pop(name) for name, f, _ in SPEC_FLAGS}
+        flags_ = DesignFlags(typed.pop("preset"), typed.pop("spec"), {k: v for k, v in given.items() if v is not None})
+        return command(design=flags_, **typed)
 
-def echo_json(report: Any) -> None:
-    from ..formats.strict_json import dumps_text
-
-    typer.echo(dumps_text(report))
-
-
-def write_bundle(result: JobResult[Any], out: Path, force: bool) -> Path:
-    """Write a job's bundle to ``out`` (atomically, with its manifest); returns the manifest path."""
-    from ..outputs import write_result
-
-    return write_result(result, out, force)
-
-
-def print_files(result: JobResult[Any], out: Path, manifest: Path, *fields: str) -> None:
-    """One line per written file: path (fields of its manifest entry, bytes), then the manifest."""
-    for f in result.bundle:
-        shown = ", ".join(str(f.meta.get(k)) for k in fields)
-        typer.echo(f"{out / f.path}  ({shown}, {len(f.data)} bytes)")
-    typer.echo(f"{manifest}  (manifest)")
+    run.__signature__ = signature.replace(parameters=params)  # type: ignore[attr-defined]
+    run.__annotations__ = {k: v for k, v in command.__annotations__.items() if k != "design"} | {
+        p.name: p.annotation for p in flags}
+    return run

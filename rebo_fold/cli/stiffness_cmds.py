@@ -8,26 +8,18 @@ from typing import Annotated, Optional
 import typer
 
 from ..choices import DesignKind, ModelName, Protocol, Twist
-from . import app
+from .app import app
+from .output import echo_json, out_folder, warn
 from .spec_options import (
     AllowLargeOpt,
-    BaseSideOpt,
-    ConeAngleOpt,
+    DesignFlags,
     ForceOpt,
-    GlueTabOpt,
     JsonOpt,
     LayerHeightOpt,
     LayersOpt,
-    PresetOpt,
-    SidesOpt,
-    SpecFileOpt,
     ThetaRuleOpt,
     ThicknessOpt,
-    TuckOpt,
-    design,
-    echo_json,
-    out_folder,
-    warn,
+    takes_design,
 )
 
 PlotOpt = Annotated[Optional[Path], typer.Option("--plot", help="Write the force-stroke plot to FILE.png.",
@@ -178,11 +170,9 @@ def _physics_rows(report: dict) -> list[tuple[str, str]]:
 
 
 @app.command()
+@takes_design
 def stiffness(
-    preset: PresetOpt = None, spec: SpecFileOpt = None,
-    sides: SidesOpt = None, layers: LayersOpt = None, layer_height: LayerHeightOpt = None,
-    cone_angle: ConeAngleOpt = None, base_side: BaseSideOpt = None, tuck: TuckOpt = None,
-    theta_rule: ThetaRuleOpt = None, thickness: ThicknessOpt = None, glue_tab: GlueTabOpt = None,
+    design: DesignFlags = DesignFlags(),
     model: ModelOpt = None, sheet: SheetOpt = None, level: LevelOpt = None, twist: TwistOpt = None,
     calibration: CalibrationOpt = None, hookean_fraction: HookeanOpt = None,
     springs: Annotated[int, typer.Option("--springs", help="Springs in parallel on a robot (K_es = N K).")] = 1,
@@ -214,8 +204,7 @@ def stiffness(
 
     _check_plot(plot, force)
     _check_plot(csv, force, "--csv", ".csv")
-    chosen = design(preset, spec, n_sides=sides, n_layers=layers, layer_height=layer_height, cone_angle=cone_angle,
-                    base_side=base_side, tuck=tuck, theta_rule=theta_rule, thickness=thickness, glue_tab=glue_tab)
+    chosen = design.resolve()
     result = jobs.stiffness(chosen, model=_model(calibration, model, sheet, level, twist), springs=springs,
                             stacked=stacked, hookean_fraction=hookean_fraction, plot=plot is not None,
                             csv=csv is not None, allow_large=allow_large, path=path, path_level=path_level,

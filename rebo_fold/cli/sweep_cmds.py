@@ -7,9 +7,10 @@ from typing import Annotated, Optional
 
 import typer
 
-from . import UserError, app
+from .app import UserError, app
+from .output import echo_json, out_folder
 from .progress import progress
-from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, PresetOpt, QuietOpt, SpecFileOpt, echo_json, out_folder
+from .spec_options import AllowLargeOpt, ForceOpt, JsonOpt, PresetOpt, QuietOpt, SpecFileOpt
 from .stiffness_cmds import CalibrationOpt, LevelOpt, ModelOpt, SheetOpt, TwistOpt, _model
 
 
