@@ -93,6 +93,31 @@ async def answer(request: Request, job: str, body: BaseModel,
         cache(request).put(seen, result)
     return result
 
+def job_routes(job: str, body_type: type[BaseModel], resolve: Callable[[Any, Request], JobResult[Any]], *,
+               summary: str, file_summary: str, lane: str | Callable[[Any], str] = "heavy",
+               reply: Callable[[JobResult[Any], Any], JSONResponse] | None = None) -> None:
+    """``POST /{job}`` (the report: ``reply(result, body)``, by default ``job_reply`` with the body's
+    ``inline`` files) and ``POST /{job}/files/{path}`` (one file of the same result): one handler, two
+    replies."""
+    def lane_of(body: Any) -> str:
+        return lane(body) if callable(lane) else lane
+
+    async def report(body: Any, request: Request) -> JSONResponse:
+        result = await answer(request, job, body, resolve, lane_of(body))
+        return reply(result, body) if reply else job_reply(result, body.inline)
+
+    async def one_file(path: str, body: Any, request: Request) -> Response:
+        return file_reply(await answer(request, job, body, resolve, lane_of(body)), path)
+
+    # FastAPI reads the body's model from the annotations (these are not strings: they are made here)
+    report.__name__, one_file.__name__ = job, f"{job}_file"
+    report.__annotations__ = {"body": body_type, "request": Request, "return": JSONResponse}
+    one_file.__annotations__ = {"path": str, "body": body_type, "request": Request, "return": Response}
+    router.post(f"/{job}", summary=summary, responses=ERROR)(report)
+    router.post(f"/{job}/files/{{path:path}}", summary=file_summary, response_class=Response,
+                responses=ERROR)(one_file)
+
+
 
 # --------------------------------------------------------------------------- catalogue
 
@@ -153,15 +178,9 @@ def _pattern(body: PatternIn, request: Request) -> JobResult[Any]:
                                                                 profile=body.profile, options=options, stem=stem))
 
 
-@router.post("/pattern", summary="Crease patterns: SVG, DXF, FOLD, PNG (as `rebo pattern`)", responses=ERROR)
-async def pattern(body: PatternIn, request: Request) -> JSONResponse:
-    return job_reply(await answer(request, "pattern", body, _pattern, "live"), body.inline)
-
-
-@router.post("/pattern/files/{path:path}", summary="One file of `rebo pattern`", response_class=Response,
-             responses=ERROR)
-async def pattern_file(path: str, body: PatternIn, request: Request) -> Response:
-    return file_reply(await answer(request, "pattern", body, _pattern, "live"), path)
+job_routes("pattern", PatternIn, _pattern,
+           summary="Crease patterns: SVG, DXF, FOLD, PNG (as `rebo pattern`)",
+           file_summary="One file of `rebo pattern`", lane="live")
 
 
 # --------------------------------------------------------------------------- folded
@@ -175,16 +194,9 @@ def _fold(body: FoldIn, request: Request) -> JobResult[Any]:
                                                           caps=body.caps, preview=body.preview, stem=stem))
 
 
-@router.post("/fold", summary="Folded meshes, solids, FOLD, previews and measurements (as `rebo fold`)",
-             responses=ERROR)
-async def fold(body: FoldIn, request: Request) -> JSONResponse:
-    return job_reply(await answer(request, "fold", body, _fold), body.inline)
-
-
-@router.post("/fold/files/{path:path}", summary="One file of `rebo fold`", response_class=Response,
-             responses=ERROR)
-async def fold_file(path: str, body: FoldIn, request: Request) -> Response:
-    return file_reply(await answer(request, "fold", body, _fold), path)
+job_routes("fold", FoldIn, _fold,
+           summary="Folded meshes, solids, FOLD, previews and measurements (as `rebo fold`)",
+           file_summary="One file of `rebo fold`")
 
 
 @router.post("/fold/mesh", summary="The folded rest state as arrays for a 3D view (mm, z = tube axis)",
@@ -214,17 +226,11 @@ def _motion(body: MotionIn, request: Request) -> JobResult[Any]:
                                                               stem=stem))
 
 
-@router.post("/motion", summary="The spring compressing: shapes per mm of stroke (physics model's linear field), "
-             "energy density per face, force along a model's curve; with stroke_mm a GLB of that state",
-             responses=ERROR)
-async def motion(body: MotionIn, request: Request) -> JSONResponse:
-    return job_reply(await answer(request, "motion", body, _motion))
-
-
-@router.post("/motion/files/{path:path}", summary="The GLB of `motion` at stroke_mm (what the 3D view shows)",
-             response_class=Response, responses=ERROR)
-async def motion_file(path: str, body: MotionIn, request: Request) -> Response:
-    return file_reply(await answer(request, "motion", body, _motion), path)
+job_routes("motion", MotionIn, _motion,
+           summary=("The spring compressing: shapes per mm of stroke (physics model's linear field), "
+                    "energy density per face, force along a model's curve; with stroke_mm a GLB of that state"),
+           file_summary="The GLB of `motion` at stroke_mm (what the 3D view shows)",
+           reply=lambda result, body: job_reply(result))
 
 
 def _preview(body: PreviewIn, request: Request) -> JobResult[Any]:
@@ -234,15 +240,10 @@ def _preview(body: PreviewIn, request: Request) -> JobResult[Any]:
     return run(request, "preview", inputs, lambda: jobs.preview(design, part=body.part, views=views, stem=stem))
 
 
-@router.post("/preview", summary="A PNG of the folded rest state (as `rebo preview`)", responses=ERROR)
-async def preview(body: PreviewIn, request: Request) -> JSONResponse:
-    return job_reply(await answer(request, "preview", body, _preview, "live"))
-
-
-@router.post("/preview/files/{path:path}", summary="The PNG of `rebo preview`", response_class=Response,
-             responses=ERROR)
-async def preview_file(path: str, body: PreviewIn, request: Request) -> Response:
-    return file_reply(await answer(request, "preview", body, _preview, "live"), path)
+job_routes("preview", PreviewIn, _preview,
+           summary="A PNG of the folded rest state (as `rebo preview`)",
+           file_summary="The PNG of `rebo preview`", lane="live",
+           reply=lambda result, body: job_reply(result))
 
 
 # --------------------------------------------------------------------------- stiffness
@@ -252,7 +253,8 @@ def _model(key: str, calibration: Any, sheet: str | dict[str, Any] | None = None
 
     if sheet is not None:        # a preset's name or a table: never a path (this is a server, not a shell)
         from ..jobs.inputs import stiffness_model
-        from ..stiffness.physics.sheet import Sheet, sheet_preset
+        from ..stiffness.physics.sheets.presets import sheet_preset
+        from ..stiffness.physics.sheets.sheet import Sheet
 
         if key != "physics":
             raise SpecError("sheet", "applies to the physics model only", "model = physics")
@@ -295,18 +297,15 @@ def stiffness_lane(body: StiffnessIn) -> str:
     return "heavy" if body.model == "physics" else "live"
 
 
-@router.post("/stiffness", summary="Predicted stiffness and force-stroke curve (as `rebo stiffness --json`)",
-             responses=ERROR)
-async def stiffness(body: StiffnessIn, request: Request) -> JSONResponse:
-    result = await answer(request, "stiffness", body, _stiffness, stiffness_lane(body))
+def _stiffness_reply(result: JobResult[Any], body: StiffnessIn) -> JSONResponse:
     stroke, force = result.values.curve.sample(body.curve_points)
     return job_reply(result, curve_samples={"stroke_mm": stroke, "force_N": force})
 
 
-@router.post("/stiffness/files/{path:path}", summary="The force-stroke plot (with plot = true)",
-             response_class=Response, responses=ERROR)
-async def stiffness_file(path: str, body: StiffnessIn, request: Request) -> Response:
-    return file_reply(await answer(request, "stiffness", body, _stiffness, stiffness_lane(body)), path)
+job_routes("stiffness", StiffnessIn, _stiffness,
+           summary="Predicted stiffness and force-stroke curve (as `rebo stiffness --json`)",
+           file_summary="The force-stroke plot (with plot = true)",
+           lane=stiffness_lane, reply=_stiffness_reply)
 
 
 def _design(body: DesignTargetIn, request: Request) -> JobResult[Any]:
@@ -324,16 +323,9 @@ def _design(body: DesignTargetIn, request: Request) -> JobResult[Any]:
                lambda: jobs.design(body.stiffness_N_per_m, model=model, parallel=False, **options))
 
 
-@router.post("/design", summary="Springs for a target stiffness, ranked (as `rebo design --json`)",
-             responses=ERROR)
-async def design(body: DesignTargetIn, request: Request) -> JSONResponse:
-    return job_reply(await answer(request, "design", body, _design), body.inline)
-
-
-@router.post("/design/files/{path:path}", summary="A pattern file of the picked design (with patterns = true)",
-             response_class=Response, responses=ERROR)
-async def design_file(path: str, body: DesignTargetIn, request: Request) -> Response:
-    return file_reply(await answer(request, "design", body, _design), path)
+job_routes("design", DesignTargetIn, _design,
+           summary="Springs for a target stiffness, ranked (as `rebo design --json`)",
+           file_summary="A pattern file of the picked design (with patterns = true)")
 
 
 # --------------------------------------------------------------------------- fabrication
@@ -350,16 +342,9 @@ def _build(body: BuildIn, request: Request) -> JobResult[Any]:
     return run(request, "build", inputs, lambda: jobs.build(project))
 
 
-@router.post("/build", summary="Every part nested on the cutter's sheets (as `rebo build`; zip on by default)",
-             responses=ERROR)
-async def build(body: BuildIn, request: Request) -> JSONResponse:
-    return job_reply(await answer(request, "build", body, _build), body.inline)
-
-
-@router.post("/build/files/{path:path}", summary="One file of `rebo build`, e.g. the zip bundle",
-             response_class=Response, responses=ERROR)
-async def build_file(path: str, body: BuildIn, request: Request) -> Response:
-    return file_reply(await answer(request, "build", body, _build), path)
+job_routes("build", BuildIn, _build,
+           summary="Every part nested on the cutter's sheets (as `rebo build`; zip on by default)",
+           file_summary="One file of `rebo build`, e.g. the zip bundle")
 
 
 # --------------------------------------------------------------------------- juggler
@@ -376,15 +361,9 @@ def _workspace(body: WorkspaceIn, request: Request) -> JobResult[Any]:
                                                                     bundle=body.files))
 
 
-@router.post("/workspace", summary="The juggler's workspace (as `rebo workspace --json`)", responses=ERROR)
-async def workspace(body: WorkspaceIn, request: Request) -> JSONResponse:
-    return job_reply(await answer(request, "workspace", body, _workspace), body.inline)
-
-
-@router.post("/workspace/files/{path:path}", summary="One file of `rebo workspace --out` (with files = true)",
-             response_class=Response, responses=ERROR)
-async def workspace_file(path: str, body: WorkspaceIn, request: Request) -> Response:
-    return file_reply(await answer(request, "workspace", body, _workspace), path)
+job_routes("workspace", WorkspaceIn, _workspace,
+           summary="The juggler's workspace (as `rebo workspace --json`)",
+           file_summary="One file of `rebo workspace --out` (with files = true)")
 
 
 @router.get("/cache", summary="Entries, bytes, hits and misses of the result cache")
