@@ -43,7 +43,7 @@ DOCS = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
 RUN = ("bash", "sh", "shell", "console", "python", "toml")
 FENCE = re.compile(r"(<!-- docs-test: skip[^>]*-->\s*\n)?(?:<!-- docs-test: needs (\w+) -->\s*\n)?```(\w*)\n(.*?)```",
                    re.S)
-NEEDS = {"sweep": ("distributed", "pyarrow")}        # part -> the modules a block of it imports
+NEEDS = {"sweep": ("distributed", "pyarrow"), "cholmod": ("cholespy",)}   # part -> the modules its blocks need
 
 
 def blocks() -> list:
