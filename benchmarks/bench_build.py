@@ -18,8 +18,8 @@ from timing import best_of
 
 from rebo_fold.fabrication.beds import BEDS
 from rebo_fold.fabrication.bundle import _items, build_bundle
-from rebo_fold.fabrication.nesting import lower_bound, nest
 from rebo_fold.fabrication.kinds import resolve_groups
+from rebo_fold.fabrication.nesting import lower_bound, nest
 from rebo_fold.fabrication.project import juggler_project, project_from_dict
 from rebo_fold.fabrication.sheet import LABEL_BAND
 
