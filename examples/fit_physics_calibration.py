@@ -1,6 +1,6 @@
 """Fit the physics model's two crease constants to the paper's law and write the versioned file.
 
-    python examples/fit_physics_calibration.py            # writes rebo_fold/stiffness/physics/sheets/calibration_v1.json
+    python examples/fit_physics_calibration.py    # writes rebo_fold/stiffness/physics/sheets/calibration_v1.json
     python examples/fit_physics_calibration.py --start 0.6 0.04 --evals 30     # refine from a point
     python examples/fit_physics_calibration.py --uncertainty   # the packaged fit's covariance (a minute or two)
 

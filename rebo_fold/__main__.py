@@ -1,3 +1,5 @@
+"""``python -m rebo_fold``: the ``rebo`` command line."""
+
 from rebo_fold.cli import main
 
 main()

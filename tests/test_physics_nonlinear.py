@@ -14,11 +14,11 @@ from rebo_fold.cli import app
 from rebo_fold.errors import SpecError
 from rebo_fold.fe import corotational as co
 from rebo_fold.fe import elements as el
+from rebo_fold.fe.creases import ArcCrease
 from rebo_fold.fe.linear import SolveError, linear_stiffness
-from rebo_fold.fe.path import PathSolver
 from rebo_fold.stiffness.physics.layer.assemble import System
 from rebo_fold.stiffness.physics.layer.mesh import build_mesh
-from rebo_fold.stiffness.physics.layer.path import path_solve
+from rebo_fold.stiffness.physics.layer.path import layer_path_solver, path_solve
 from rebo_fold.stiffness.physics.model import PhysicsModel
 from rebo_fold.stiffness.physics.sheets import calibration
 
@@ -70,7 +70,9 @@ def test_crease_springs_are_objective_and_conservative():
     rng = np.random.default_rng(2)
     P = 5
     F = np.stack([np.linalg.qr(rng.normal(size=(3, 3)))[0] for _ in range(P)])
-    ss = co.SpringSet(np.arange(P), np.arange(P) + P, F, rng.uniform(1, 5, (P, 3)), rng.uniform(1, 5, (P, 3)))
+    linear = ArcCrease(E_MPa=3000.0, nu=0.3, thickness=0.2, width=0.4, fold_modulus=1.0)   # k d, k phi
+    ss = co.SpringSet(np.arange(P), np.arange(P) + P, F, rng.uniform(1, 5, (P, 3)), rng.uniform(1, 5, (P, 3)),
+                      linear)
 
     def energy(x, R):
         return ss.forces(x[:, 0], x[:, 1], R[:, 0], R[:, 1])[0]
@@ -86,7 +88,7 @@ def test_crease_springs_are_objective_and_conservative():
 
 def test_the_path_starts_on_the_linear_k_and_finds_the_limit_point():
     system = System(build_mesh(LAYER45, 1), SHEET)
-    curve = PathSolver(system).solve(5.0, steps=10)
+    curve = layer_path_solver(system).solve(5.0, steps=10)
     assert curve.initial_stiffness == pytest.approx(linear_stiffness(system).stiffness, rel=1e-6)
     assert curve.points[0].force == pytest.approx(curve.initial_stiffness * 1e-3 * curve.points[0].stroke, rel=0.2)
     stroke, force = curve.limit_point

@@ -1,4 +1,19 @@
-"""The named sheets: the paper's calibrated synthetic paper and three lab sheets, a TOML file, or a Sheet."""
+"""The named sheets: the paper's calibrated synthetic paper and three lab sheets, a TOML file, or a Sheet.
+
+Presets (moduli and their sources in docs/physics.md):
+
+* ``synthetic-paper-8mil`` -- the paper's 8 mil (0.2 mm) polyester-coated
+  synthetic paper; E and the crease constants are the least-squares fit of
+  ``calibration_v1.json`` to the paper's law at the nominal E = 3 GPa
+  (datasheets of polyester-based synthetic papers: 2-5 GPa);
+* ``pet-film`` -- biaxially oriented PET (Mylar-type), 0.25 mm;
+* ``card-300gsm`` -- 300 g/m^2 folding boxboard, 0.40 mm, machine-direction
+  modulus (paperboard is orthotropic: a single E is a simplification);
+* ``polyimide-film`` -- Kapton HN-type polyimide, 0.125 mm.
+
+The three lab sheets take their crease constants from the paper's calibration
+(crease width in thicknesses, crease factor): creases folded the same way.
+"""
 
 from __future__ import annotations
 

@@ -7,19 +7,8 @@ so its rotational stiffness per unit length is ``k = crease_factor * D / w_c``
 with the plate modulus ``D = E t^3 / (12 (1 - nu^2))``.  ``crease_factor`` < 1
 models a scored or worked crease that is softer than the virgin sheet.
 
-Presets (moduli and their sources in docs/physics.md):
-
-* ``synthetic-paper-8mil`` -- the paper's 8 mil (0.2 mm) polyester-coated
-  synthetic paper; E and the crease constants are the least-squares fit of
-  ``calibration_v1.json`` to the paper's law at the nominal E = 3 GPa
-  (datasheets of polyester-based synthetic papers: 2-5 GPa);
-* ``pet-film`` -- biaxially oriented PET (Mylar-type), 0.25 mm;
-* ``card-300gsm`` -- 300 g/m^2 folding boxboard, 0.40 mm, machine-direction
-  modulus (paperboard is orthotropic: a single E is a simplification);
-* ``polyimide-film`` -- Kapton HN-type polyimide, 0.125 mm.
-
-The three lab sheets take their crease constants from the paper's calibration
-(crease width in thicknesses, crease factor): creases folded the same way.
+The named sheets are ``presets``; the sheet's crease law for the solver is
+``Sheet.crease_law`` (``fe.creases``).
 """
 
 from __future__ import annotations
