@@ -57,6 +57,7 @@ def main() -> None:
 
     from rebo_fold.pattern.presets import preset
     from rebo_fold.stiffness.physics.model import PhysicsModel
+    from rebo_fold.stiffness.physics.sheets import calibration
     from rebo_fold.stiffness.physics.sheets.calibration import BETAS, law, specimen, worked_uncertainty
 
     base = PhysicsModel().sheet
@@ -108,6 +109,11 @@ def main() -> None:
     atomic_write(args.json, json.dumps(summary, indent=1).encode())
     write_sheet(summary, args.sheet)
     atomic_write(args.uncertainty, json.dumps(worked_uncertainty(summary), indent=1).encode())
+    shares = next(r["hookean_share"] for r in fits if r["yield_deg"] == y)      # what every v2 K's caveat quotes
+    atomic_write(args.uncertainty.with_name(calibration.SHAPE_FILE),
+                 calibration.shape_json("v2-worked", list(BETAS), shares, f"second loading, level 1, crease yield "
+                                        f"{y:g} deg", "examples/fit_worked_calibration.py "
+                                        "(docs/data/calibration_v2_worked.json)"))
     print("| beta (deg) | law K | fitted K (cycle 2) | residual | Hookean share | first loading |")
     print("| ---: | ---: | ---: | ---: | ---: | ---: |")
     for i, b in enumerate(BETAS):

@@ -61,6 +61,13 @@ def main() -> None:
         "units": "N/m; hookean_fraction of the travel (rest length to solid)",
     }
     atomic_write(args.json, (json.dumps(summary, indent=2) + "\n").encode())
+    if args.level == 1:          # the shares every physics K's caveat quotes (sheets/calibration_shape.json)
+        from rebo_fold.stiffness.physics.sheets import calibration
+
+        shape = calibration.shape_json("v1", [r["beta_deg"] for r in rows], [r["hookean_fraction"] for r in rows],
+                                       "first loading, level 1",
+                                       "examples/virtual_paper_test.py (docs/data/virtual_paper_test.json)")
+        atomic_write(Path(calibration.__file__).with_name(calibration.SHAPE_FILE), shape)
     print("| beta (deg) | law K | model tangent K | virtual test K | Hookean share of travel | record ends |")
     print("| ---: | ---: | ---: | ---: | ---: | --- |")
     for r in rows:

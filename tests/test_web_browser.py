@@ -258,6 +258,7 @@ def test_a_slow_model_is_solved_when_asked_for_and_not_on_every_change(watched):
     band = physics.locator(".interval")                     # the K's interval is shown beside it
     assert float(band.get_attribute("data-low")) == pytest.approx(report["physics"]["interval"]["low_N_per_m"])
     assert "1 sigma" in band.inner_text()
+    assert physics.locator(".caveat").inner_text() == report["physics"]["caveat"]["text"]   # and what it is not yet
     assert stiffness_of(page) == pytest.approx(16.0571 * 35 - 43.7143, abs=0.05)    # the law's block stays
     asked = len(bodies)
     page.fill("#f-shared-cone_angle_deg", "33")             # a new design: the old answer is not shown for it

@@ -150,7 +150,10 @@ def _interval_text(iv: dict) -> str:
 def _physics_rows(report: dict) -> list[tuple[str, str]]:
     """Discretisation, convergence, energy split, rig and sheet of each layer (the physics model's facts)."""
     facts = report["physics"]
-    rows = [("interval", _interval_text(facts["interval"])), ("calibration", facts["calibration"]["applies"])]
+    cal = facts["calibration"]
+    rows = [("interval", _interval_text(facts["interval"])),
+            ("calibration", f"{cal['applies']} ({cal['constants_fitted']} constants fitted)"),
+            ("caveat", facts["caveat"]["text"])]
     for part, d in facts["layers"].items():
         pre = "" if part == "single" else f"{part} "
         disc, conv, split = d["discretisation"], d["convergence"], d["energy_split"]
@@ -317,6 +320,8 @@ def design_cmd(
         echo_json(payload)
         return
     typer.echo(_table(result.values, pick))
+    if "caveat" in result.report:
+        typer.echo(f"caveat: {result.report['caveat']['text']}")
     if "confirmation_solves_ran" in result.report:
         typer.echo(f"confirmation solves ran {result.report['confirmation_solves_ran']}")
 

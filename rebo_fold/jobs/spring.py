@@ -310,6 +310,8 @@ def design(target: float, *, kind: DesignKind = DesignKind.BOTH, max_cone_angle:
         out.extra["design"] = {"units": STIFFNESS_UNITS, "target_N_per_m": result.target,
                                "tolerance": result.tolerance, "model": model.describe(), **chosen.to_dict()}
     report = {**result.to_dict(), "chosen_rank": pick}
+    if hasattr(model, "caveat"):             # the physics model: what its K are not yet (its base sheet's)
+        report["caveat"] = model.caveat()
     if hasattr(model, "design_for"):
         report["confirmation_solves_ran"] = confirmed_on
     return out.result(report, result)

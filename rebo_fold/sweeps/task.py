@@ -28,8 +28,7 @@ from .grid import SHEET_FIELDS
 VALIDATION = {
     "law": "the paper's fitted line over its seven single-layer specimens (R^2 0.95); outside them an extrapolation",
     "calibration": "a line fitted to the user's own measured points; outside them an extrapolation",
-    "physics": "verified against OpenSees within 1 %; not yet validated against the measured springs "
-               "(K(45)/K(25) 3.2 against the measured 1.9, docs/physics.md)",
+    "physics": "verified against OpenSees within 1 %; not yet validated against the measured springs",
 }
 
 
@@ -55,6 +54,8 @@ class Study:
 
         if self.kind == "law" and self.model != PAPER_LAW:
             return VALIDATION["calibration"]
+        if self.kind == "physics":         # and what its K is not yet: the shape caveat of its calibration
+            return f"{VALIDATION['physics']}; {self.model.caveat()['text']}"
         return VALIDATION[self.kind]
 
 

@@ -228,9 +228,11 @@ function showStiffness(answers) {
     const per = layers.length > 1 ? `<div>${layers.map(([n, k]) => `${n} ${fmt(k, 1)} N/m`).join(" + ")}</div>` : "";
     const flags = p.flags.map((f) => `<div class="flag">flag: ${f}</div>`).join("");
     const iv = reply.report.physics && reply.report.physics.interval;     // the physics model's K carries one
+    const caveat = reply.report.physics && reply.report.physics.caveat;  // ... and what it is not yet
     return `<div class="model" data-model="${model.key}"><b>${model.name}</b>
       <div><span class="k" data-stiffness="${p.stiffness_N_per_m}">${fmt(p.stiffness_N_per_m, 1)} N/m</span>
       ${p.in_domain ? "in domain" : `flagged (${p.flags.length})`}</div>${iv ? intervalLine(iv) : ""}${per}
+      ${caveat ? `<div class="caveat note">${esc(caveat.text)}</div>` : ""}
       <div>usable stroke ${fmt(c.usable_stroke_mm, 1)} mm · ${fmt(c.force_at_usable_stroke_N, 1)} N · stored
       ${fmt(c.stored_energy_J, 3)} J · buckling margin ${fmt(p.buckling_margin_deg, 1)}°</div>${flags}
       ${model.kind === "physics" ? virtualTest(model, reply.report.protocol, testProblem) : ""}</div>`;

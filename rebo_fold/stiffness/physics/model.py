@@ -117,15 +117,17 @@ class PhysicsModel:
 
     def describe(self) -> dict[str, Any]:
         """What the model is, for menus and reports (the server lists it; JSON-ready)."""
-        from .sheets.calibration import load_fit
+        from .sheets.calibration import load_fit, provenance
 
-        fit = load_fit()
+        fit, source = load_fit(), provenance(self.sheet)
         return {"name": self.name, "kind": "physics",
                 "formulation": "flat shell triangles (DKT bending + GT9 membrane) on the exact folded rest state, "
                                "finite-width crease line springs, rigid-plate rig; small strain",
                 "discretisation": self.level_text(), "rig": self.rig.describe(), "sheet": self.sheet.to_dict(),
-                "calibration": {"version": fit.version, "applies": self.calibration_text(),
-                                "fitted": fit.constants, "rms_N_per_m": fit.rms},
+                "calibration": {"version": fit.version, "applies": self.calibration_text(), "kind": source["kind"],
+                                "constants_fitted": source["constants_fitted"], "fitted": source["fitted"],
+                                "fitted_to": source["fitted_to"], "rms_N_per_m": fit.rms},
+                "caveat": self.caveat(),
                 "beta_range_deg": list(self.domain.beta_range), "material": self.sheet.name,
                 "reference": "OpenSees ShellDKGT and ASDShellT3 on the same mesh (docs/physics.md)"}
 
@@ -143,9 +145,21 @@ class PhysicsModel:
             intervals.append(self.interval(spec))
             d["interval"] = intervals[-1].to_dict()
             layers[part] = d
-        return {"model": self.name, "calibration": self.describe()["calibration"],
+        about = self.describe()
+        return {"model": self.name, "calibration": about["calibration"], "caveat": about["caveat"],
                 "discretisation": self.level_text(), "layers": layers,
                 "interval": combined(intervals).to_dict()}
+
+    def caveat(self) -> dict[str, Any]:
+        """What every K of this model carries until its layer has the measured shape: the model's Hookean share
+        in the virtual paper test against the measured one, and how many constants its calibration fitted
+        (``sheets.calibration.provenance``)."""
+        from .sheets.calibration import provenance
+
+        source = provenance(self.sheet)
+        return {"text": source["caveat"], "hookean_share_model": source["hookean_share_model"],
+                "hookean_share_measured_at_least": source["hookean_share_measured_at_least"],
+                "constants_fitted": source["constants_fitted"]}
 
     def interval(self, spec: ReboSpec):
         """The interval of one layer's K (``uncertainty.interval``: discretisation, calibration, model)."""
@@ -193,7 +207,8 @@ class PhysicsModel:
     def notes(self, spec: ReboSpec) -> tuple[str, ...]:
         r = self.solve(spec)
         split = ", ".join(f"{k} {100 * v:.0f} %" for k, v in r.energy_split.items())
-        return (f"discretisation: {r.describe()}", f"rig: {r.rig.describe()}", f"energy: {split}",
+        return (self.caveat()["text"], f"discretisation: {r.describe()}", f"rig: {r.rig.describe()}",
+                f"energy: {split}",
                 f"sheet: {r.sheet.name}, E {r.sheet.E_MPa:.0f} MPa, crease width {r.sheet.crease_width:.3g} mm, "
                 f"crease factor {r.sheet.crease_factor:.3g}")
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
+from fractions import Fraction
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -214,3 +215,71 @@ def is_worked_v2(sheet: Sheet) -> bool:
             and abs(sheet.E_MPa / fitted["E_MPa"] - 1.0) < 1e-5
             and sheet.nu == paper.nu and sheet.crease_relaxation == paper.crease_relaxation
             and sheet.end_compliance == paper.end_compliance)
+
+
+SHAPE_FILE = "calibration_shape.json"
+
+
+@lru_cache(maxsize=1)
+def load_shape() -> dict[str, Any]:
+    """The model's Hookean share in the virtual paper test, per calibration, and the measured one
+    (``calibration_shape.json``, written with the records it comes from: ``shape_json``)."""
+    return json.loads(resources.files(__package__).joinpath(SHAPE_FILE).read_text())
+
+
+def shape_json(name: str, betas: list[float], shares: list[float], record: str, script: str) -> bytes:
+    """``calibration_shape.json`` with the entry ``name`` replaced (the examples that run the virtual tests
+    write it, so the product says what the last run measured)."""
+    data = dict(load_shape())
+    data[name] = {"betas_deg": list(betas), "hookean_share": list(shares), "record": record, "script": script}
+    return (json.dumps(data, indent=1) + "\n").encode()
+
+
+def provenance(sheet: Sheet) -> dict[str, Any]:
+    """Where the sheet's crease constants come from and what that says of a K: the calibration (``kind``),
+    the constants it fitted (name -> value) and to what, and the model's Hookean share in the virtual
+    paper test against the measured one (the shape caveat every physics K carries, ``caveat``).  The
+    lab's constants (``rebo calibrate``) are read from the sheet: its modulus, and its ends and yield
+    where they are set."""
+    v1 = load_fit()
+    base = dict(v1.constants)
+    shape = load_shape()
+    if sheet.calibration_sigma:
+        kind, name = "lab", f"the sheet's own calibration (rebo calibrate, loading {sheet.calibration_loading})"
+        fitted = {**base, "E_MPa": sheet.E_MPa}
+        if sheet.end_compliance > 0:
+            fitted["end_compliance_mm_per_N"] = sheet.end_compliance
+        if sheet.crease_yield_deg > 0:
+            fitted["crease_yield_deg"] = sheet.crease_yield_deg
+        to, measured = "v1's two to the paper's law, the rest to the lab's own tests", None
+    elif is_worked_v2(sheet):
+        kind, name = "v2-worked", "calibration v2-worked"
+        fitted = {**base, "E_MPa": sheet.E_MPa, "crease_yield_deg": sheet.crease_yield_deg}
+        to = "the paper's law at six cone angles: v1's two constants, then E and the yield (softening chosen)"
+        measured = shape.get("v2-worked")
+    elif sheet.key() == v1.sheet.key():
+        kind, name, fitted = "v1", f"calibration v{v1.version}", base
+        to, measured = "the paper's law at six cone angles (20-45 deg)", shape.get("v1")
+    elif has_v1_creases(sheet):
+        kind, name, fitted = "v1-creases", f"crease constants of calibration v{v1.version}", base
+        to, measured = "the paper's law, on its synthetic paper (this sheet borrows them)", None
+    else:
+        kind, name, fitted, to, measured = "user", "user crease constants, uncalibrated", {}, "nothing", None
+    floor = shape["measured"]["hookean_share_at_least"]
+    measured_text = f"the measured springs over {Fraction(floor).limit_denominator(10)} of theirs"
+    if measured is not None:
+        lo, hi = min(measured["hookean_share"]), max(measured["hookean_share"])
+        share = (f"in the virtual paper test ({measured['record']}) this model's layer is Hookean over "
+                 f"{100 * lo:.0f}-{100 * hi:.0f} % of its travel, {measured_text}")
+    else:
+        v1_shares = shape["v1"]["hookean_share"]
+        share = (f"not measured for these constants; calibration v1's layer is Hookean over "
+                 f"{100 * min(v1_shares):.0f}-{100 * max(v1_shares):.0f} % of its travel in the virtual paper "
+                 f"test, {measured_text}")
+    constants = (f"{len(fitted)} constants fitted ({', '.join(fitted)}) to {to}" if fitted
+                 else "no constant fitted: user crease constants, uncalibrated")
+    caveat = (f"shape: {share}: it softens from the first millimetre, so its K is the slope at rest and its curve "
+              f"is not yet the spring's (docs/physics.md); {constants}")
+    return {"kind": kind, "name": name, "constants_fitted": len(fitted), "fitted": fitted, "fitted_to": to,
+            "hookean_share_model": None if measured is None else [lo, hi],
+            "hookean_share_measured_at_least": floor, "caveat": caveat}
