@@ -37,6 +37,7 @@ def test_the_packaged_shares_are_the_virtual_tests_the_docs_report():
     (lambda: load_sheet(V2), "v2-worked", 4, (0.08, 0.14)),
     (lambda: sheet_preset("pet-film"), "v1-creases", 2, None),
     (lambda: load_fit().sheet.replace(crease_factor=0.1), "user", 0, None),
+    (lambda: load_fit().sheet.replace(crease_yield_deg=10.0), "v1", 2, None),     # v1's share is of elastic creases
 ])
 def test_each_calibration_says_what_it_fitted_and_the_shape_it_gives(sheet, kind, count, measured):
     p = provenance(sheet())
@@ -58,6 +59,10 @@ def test_a_lab_sheet_counts_the_constants_rebo_calibrate_fitted():
     p = provenance(lab)
     assert p["kind"] == "lab" and p["constants_fitted"] == 4                   # v1's two, E and the ends
     assert set(p["fitted"]) == {"crease_width_mm", "crease_factor", "E_MPa", "end_compliance_mm_per_N"}
+    own = provenance(lab.replace(crease_width=1.0, crease_factor=0.5))              # its own creases: not v1's
+    assert own["constants_fitted"] == 2 and set(own["fitted"]) == {"E_MPa", "end_compliance_mm_per_N"}
+    assert own["name"] == PhysicsModel(sheet=lab).calibration_text() == (
+        "the sheet's own calibration (rebo calibrate, loading 1)")
 
 
 def test_the_cli_table_and_json_carry_the_caveat():

@@ -10,7 +10,8 @@ driven nodes, and contact as the groups of nodes and faces that may touch.
 * ``linear``        the small-strain system, its factorisation, K and the first bifurcation;
 * ``corotational``  geometrically nonlinear element and crease-spring forces, their tangent;
 * ``contact``       penalty contact between plies, on the caller's rule of who may touch;
-* ``path``          displacement-controlled path following, snaps, and load cycles;
+* ``path``          displacement-controlled path following and snaps;
+* ``cycles``        load cycles (loading, unloading, reloading) on a path solver;
 * ``continuation``  arc-length continuation past limit points and snap-backs;
 * ``roof``          the published benchmark it is verified on (Sze's hinged roof; the von Mises
   truss is in tests/test_continuation.py).

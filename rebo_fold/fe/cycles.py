@@ -25,7 +25,7 @@ class Branch:
     start_tangent: float = 0.0
     points: tuple = ()
     stopped: str = ""                    # why a loading turned back before its stroke, if it did
-    jumps: tuple = ()                    # mm: strokes where a layer snapped on this leg
+    jumps: tuple = ()                    # mm: strokes where the shell snapped on this leg
 
     def secant(self) -> float:
         """N/m: the force change over the stroke change of the leg."""
@@ -37,7 +37,7 @@ def cycles(solver: PathSolver, stroke: float, count: int = 2, steps: int = 20, f
     """Load the solver's spring from rest to ``stroke`` mm and back, ``count`` times, under displacement
     control, in steps of up to ``stroke / steps`` (each leg starting with ``first_step`` mm and growing
     while Newton converges quickly); each converged step is committed, so the creases remember how far
-    they were worked.  Where a layer snaps (displacement control finds no equilibrium near the last one),
+    they were worked.  Where the shell snaps (displacement control finds no equilibrium near the last one),
     it jumps to the stable state it falls into, as on the test machine (``PathSolver._walk``), loading and
     unloading alike.  A leg that cannot go on even so raises ``SolveError`` naming it and the last stroke;
     with ``strict`` False a loading turns back there instead, saying so, and the later cycles turn at that

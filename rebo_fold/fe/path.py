@@ -7,7 +7,7 @@ the equilibrium of the corotational shell and crease springs
 Steps grow after easy steps and are cut after failed ones; a stroke that
 cannot be reached after ``MAX_CUTS`` cuts stops the solve with a
 ``SolveError`` naming the step and the last converged stroke, or, with
-``jumps``, is where the layer snaps as a test machine records it: to the
+``jumps``, is where the shell snaps as a test machine records it: to the
 stable equilibrium it falls into at the next stroke (``PathSolver._jump``),
 from which the path goes on.
 
@@ -76,9 +76,9 @@ class NonlinearCurve:
     mesh: dict = field(default_factory=dict)
     seconds: float = 0.0
     xyz: np.ndarray | None = field(default=None, repr=False)    # node positions at the last converged stroke
-    rest_change: float = 0.0                 # mm: the rest length minus the designed one (relaxed creases)
-    designed_stiffness: float | None = None  # N/m: the tangent of the stress-free folded state, when not at rest
-    jumps: tuple[float, ...] = ()            # mm: strokes where the layer snapped to another stable branch
+    rest_change: float = 0.0                 # mm: the rest state's plate position minus the mesh's
+    designed_stiffness: float | None = None  # N/m: the tangent of the mesh as given, when the rest is another state
+    jumps: tuple[float, ...] = ()            # mm: strokes where the shell snapped to another stable branch
 
     @property
     def strokes(self) -> np.ndarray:
@@ -160,7 +160,9 @@ class PathSolver:
     """The corotational mesh of ``system`` (its elements and crease springs; its own kinematic map is not
     used), the ``held`` nodes fixed, the ``driven`` nodes on a rigid plate that moves along ``direction``;
     ``solve(stroke)`` follows the path (see module doc).  ``rest(solver)``, if given, solves the
-    self-stressed rest state the path starts from (once); ``facts`` go first in ``mesh_facts``."""
+    self-stressed rest state the path starts from (once): an object with the positions ``x`` (N, 3), the
+    rotations ``R`` (N, 3, 3) and ``change``, the plate's position at rest minus the mesh's (mm; the curve's
+    ``rest_change``); ``facts`` go first in ``mesh_facts``."""
 
     def __init__(self, system: LinearSystem, held: np.ndarray, driven: np.ndarray, contact: Any = None, *,
                  rest: Any = None, facts: dict | None = None, direction: tuple = (0.0, 0.0, -1.0)):
@@ -279,7 +281,7 @@ class PathSolver:
         """Follow the path to ``stroke`` mm in about ``steps`` steps (grown and cut as needed).  A stroke that
         cannot be reached (past a snap-back the path turns back in the stroke itself, which displacement
         control cannot follow) raises ``SolveError`` (``strict``) or ends the path there, saying why; with
-        ``jumps`` the solve does what a test machine does there instead: the layer snaps, at the next stroke,
+        ``jumps`` the solve does what a test machine does there instead: the shell snaps, at the next stroke,
         to the stable equilibrium it falls into (``_jump``), and the path goes on from it.
         ``first_step`` (mm) starts with a smaller step, so the record's first secant is the tangent at rest."""
         t0 = time.perf_counter()
@@ -301,7 +303,7 @@ class PathSolver:
               budget: tuple[float, float] | None = None) -> Walk:
         """Displacement control from ``state`` (x, R, f, K, lu) at stroke ``s`` towards ``goal`` mm, either
         way, in steps of up to ``ds_max`` (the first ``first_step``; grown after easy steps, cut after failed
-        ones), each converged step committed.  Where no equilibrium is found after ``MAX_CUTS`` cuts the layer
+        ones), each converged step committed.  Where no equilibrium is found after ``MAX_CUTS`` cuts the shell
         snaps (``jumps``, see ``solve``) or the walk stops: a ``SolveError`` naming ``name`` and the last
         converged stroke when ``strict`` or before any step, else it ends there, saying why.  ``budget``
         (start, seconds) ends it when the time is spent."""
@@ -391,7 +393,7 @@ class PathSolver:
 
     def _jump(self, x, R, K, lu, step: float, scale: float):
         """Where displacement control finds no equilibrium near the last one (a snap-back), the stable one the
-        layer falls into at the stroke ``step`` further.  Newton on the tangent shifted by mu D (D its
+        shell falls into at the stroke ``step`` further.  Newton on the tangent shifted by mu D (D its
         diagonal) with mu the least that leaves no negative pivot, so every step goes down the energy (a
         Levenberg-Marquardt step, Nocedal & Wright ch. 4), each DOF's move capped at ``JUMP_MOVE``; mu halves
         after each step, so near the new equilibrium the steps are Newton's.  Accepted only where the tangent
@@ -430,7 +432,7 @@ class PathSolver:
     def _newton(self, x, R, K, lu, step: float, scale: float, patient: bool = True):
         """Equilibrium at the next stroke (tangent predictor, then Newton); (ok, state).  Unless ``patient``
         it gives up once stalled (``STALL``): a smaller step is cheaper than iterations that do not converge,
-        and the last try before a snap is patient, so a layer snaps only where Newton cannot go on."""
+        and the last try before a snap is patient, so the shell snaps only where Newton cannot go on."""
         x1, R1 = self._predict(x, R, K, lu, step)
         norms: list[float] = []
         for it in range(1, MAX_ITERATIONS + 1):

@@ -9,7 +9,7 @@
 what the matching CLI command prints after ``rebo: error:`` (it names the
 flag, ``--cone-angle``), when the app was made with the CLI's words
 (``create_app(cli_words=...)``, as ``rebo serve`` does; the server never
-imports the CLI); ``field`` is where it sits in the request body, so a page
+imports the CLI), else null; ``field`` is where it sits in the request body, so a page
 can point at it.
 A request the parser refuses (a string for a number, NaN, a missing or
 unknown field) gets the same shape, with the request's field as parameter.
@@ -62,7 +62,7 @@ def body(parameter: str, message: str, feasible: str | None, field: str | None =
 
 def spec_error_body(exc: SpecError, command: str | None = None, cli_words: Any = None) -> dict[str, Any]:
     """The refusal's JSON; ``cli_words(exc, command)`` gives its ``cli_text`` (the front end that serves the
-    app says how its commands word a refusal: ``rebo serve`` passes the CLI's), else the toolkit's line."""
+    app says how its commands word a refusal: ``rebo serve`` passes the CLI's), null without it."""
     from ..jobs.bounds import WorkTooLarge
 
     message = exc.message
@@ -70,7 +70,7 @@ def spec_error_body(exc: SpecError, command: str | None = None, cli_words: Any =
     if isinstance(exc, WorkTooLarge):          # in field names, and nothing about --allow-large: never lifted here
         message = exc.field_message
         text = f"{exc.parameter}: {message}" + (f"; try {exc.feasible}" if exc.feasible else "")
-    cli_text = cli_words(exc, command) if cli_words and command else str(exc)
+    cli_text = None if cli_words is None else cli_words(exc, command) if command else str(exc)
     found = {**body(exc.parameter, message, exc.feasible), "text": text, "cli_text": cli_text}
     return {**found, "errors": [found]}
 

@@ -55,12 +55,12 @@ _EXPORTS = {
     "condensed_stiffness": "rebo_fold.stiffness.physics.layer.condense",
     "path_solve": "rebo_fold.stiffness.physics.layer.path",
     "path_solver": "rebo_fold.stiffness.physics.layer.path",
-    "physics_force_stroke": "rebo_fold.stiffness.physics.layer.stroke",
     "PhysicsCurve": "rebo_fold.stiffness.physics.layer.stroke",
-    "compressed_state": "rebo_fold.stiffness.physics.layer.stroke",
     "CompressedState": "rebo_fold.stiffness.physics.layer.stroke",
     "PhysicsModel": "rebo_fold.stiffness.physics.model",
-    "design_physics": "rebo_fold.stiffness.physics.design.designer",
+    "physics_force_stroke": "rebo_fold.stiffness.physics.model",
+    "compressed_state": "rebo_fold.stiffness.physics.model",
+    "design_physics": "rebo_fold.stiffness.physics.model",
     "DesignSpace": "rebo_fold.stiffness.physics.design.designer",
     "SolveError": "rebo_fold.fe.linear",
     "PathSolver": "rebo_fold.fe.path",
@@ -68,6 +68,8 @@ _EXPORTS = {
     "cycles": "rebo_fold.fe.cycles",
     "Branch": "rebo_fold.fe.cycles",
     "CreaseLaw": "rebo_fold.fe.creases",
+    "ArcCrease": "rebo_fold.fe.creases",
+    "YieldingCrease": "rebo_fold.fe.creases",
 }
 
 

@@ -99,21 +99,9 @@ class PhysicsModel:
 
     def calibration_text(self) -> str:
         """Which calibration the sheet's crease constants come from (every output names it)."""
-        from .sheets.calibration import has_v1_creases, is_worked_v2, load_fit
+        from .sheets.calibration import provenance
 
-        fit = load_fit()
-        paper = fit.sheet
-        worked = (f"; creases yield past {self.sheet.crease_yield_deg:g} deg" if self.sheet.crease_yield_deg > 0
-                  else "")
-        if self.sheet.calibration_sigma:        # first, as in uncertainty.calibration_share
-            return f"the sheet's own calibration (rebo calibrate, loading {self.sheet.calibration_loading}){worked}"
-        if is_worked_v2(self.sheet):
-            return f"calibration v2-worked (creases yield past {self.sheet.crease_yield_deg:g} deg)"
-        if self.sheet.key() == paper.key():
-            return f"calibration v{fit.version}{worked}"
-        if has_v1_creases(self.sheet):
-            return f"crease constants of calibration v{fit.version}{worked}"
-        return f"user crease constants, uncalibrated{worked}"
+        return provenance(self.sheet)["name"]
 
     def describe(self) -> dict[str, Any]:
         """What the model is, for menus and reports (the server lists it; JSON-ready)."""
@@ -244,3 +232,27 @@ class PhysicsModel:
 
 # the registered model (stiffness.registry): the paper's calibrated sheet, fast level, the test rig
 DEFAULT_MODEL = PhysicsModel()
+
+
+# The entry points of the package with the model as an option (``physics.__init__``): the modules below take it
+# as an argument, since they sit under this one
+def physics_force_stroke(design: Any, model: PhysicsModel | None = None, **options: Any) -> Any:
+    """``layer.stroke.physics_force_stroke`` with the default model when none is given."""
+    from .layer.stroke import physics_force_stroke as curve
+
+    return curve(design, model or DEFAULT_MODEL, **options)
+
+
+def compressed_state(design: Any, stroke_mm: float, model: PhysicsModel | None = None, **options: Any) -> Any:
+    """``layer.stroke.compressed_state`` with the default model when none is given."""
+    from .layer.stroke import compressed_state as state
+
+    return state(design, stroke_mm, model or DEFAULT_MODEL, **options)
+
+
+def design_physics(target: float, *, model: PhysicsModel | None = None, **options: Any) -> Any:
+    """``design.designer.design_physics`` with the default model when none is given."""
+    from .design.designer import design_physics as search
+
+    return search(target, model=model or DEFAULT_MODEL, **options)
+

@@ -8,7 +8,7 @@
 * **calibration**: the spread of K that the fitted constants' covariance
   gives at the law points, interpolated in the cone angle, for the numbers a
   calibration covers (``calibration_share``).  Calibration v1
-  (``calibration.uncertainty``, packaged with the fit: 11 % at 45 deg to 37 %
+  (``lab.law_fit.uncertainty``, packaged with the fit: 11 % at 45 deg to 37 %
   at 20 deg, since the model misses the law by that much) for sheets that
   carry its crease constants; calibration v2's worked sheet
   (``calibration.worked_uncertainty``: 3-6.5 %, its modulus factor and a

@@ -28,7 +28,7 @@ What is fitted (``calibrate``), at most two constants:
 * ``ends``: a compliance ``c`` (mm/N) in series with each spring, what the lab's
   ends and mounting add: 1/K = 1/(s K_b) + c.
 * ``yield``: the rotation past which the creases yield (``Sheet.crease_yield_deg``,
-  the worked-crease law of ``worked.py``), by a search over a grid (``YIELDS``,
+  the worked-crease law ``fe.creases.YieldingCrease``), by a search over a grid (``YIELDS``,
   ``--yields``): at each yield the tests' virtual tests are run on their loading
   (``cycle``: 2 for records taken after one cycle to solid, as the paper's
   repeating curves were) and the other constants fitted; the yield with the

@@ -8,8 +8,10 @@ from typing import Any
 
 import numpy as np
 
-from ..sheets.calibration import BETAS, LOG_STEP, PAIR, SINGLES, VERSION, PhysicsFit, law, sheet_with, specimen
+from ..sheets.calibration import BETAS, PAIR, SINGLES, VERSION, PhysicsFit, law, sheet_with, specimen
 from ..sheets.sheet import Sheet
+
+LOG_STEP = 0.05                  # central differences in log(constant): +-5 %
 
 
 def model_curve(sheet: Sheet, level: str = "fast", betas=BETAS) -> np.ndarray:

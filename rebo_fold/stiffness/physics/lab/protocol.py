@@ -7,7 +7,7 @@ Here:
 
 * **The curve.** A full 8-layer path at a converged mesh is out of reach, so the
   spring is a series chain of *units* (``unit_layers`` layers each), every unit
-  the nonlinear path of its shell with ply contact (``nonlinear.path_solve``,
+  the nonlinear path of its shell with ply contact (``layer.path.path_solve``,
   its end rings held as the rig holds them).  Every unit carries the same force;
   unit ``i`` is the unit curve with its force scaled by ``strengths`` (evenly over
   +-``spread``/2: a hand-folded spring's layers are not identical, so they give

@@ -195,6 +195,3 @@ def layer_stiffness(spec: ReboSpec, sheet: Sheet | str | None = None, *, level: 
         flags.append(f"ends: {mech.end_compliance:.3g} mm/N in series (sheet '{base.name}'), body {body:.1f} N/m")
     return PhysicsResult(spec=spec, sheet=mech, rig=rig, stiffness=float(k), method=method, levels=levels,
                          seam=seam, flags=tuple(flags), body_stiffness=body)
-
-
-# -- the StiffnessModel plug-in ---------------------------------------------------

@@ -11,7 +11,7 @@ What is solved and what is not, said plainly:
 * lock-up and the solid stack are the stack model of ``stiffness.curve``
   (plies piling up), not a contact solve;
 * with ``path=MM`` the curve also carries the geometrically nonlinear path of
-  the mechanics with ply contact (``nonlinear.path_solve``): its limit point,
+  the mechanics with ply contact (``layer.path.path_solve``): its limit point,
   bifurcation and solid rise.
 
 ``compressed_state`` returns the deformed fold3d vertices at a stroke from the
@@ -51,7 +51,7 @@ class PhysicsCurve(ForceStrokeCurve):
     bifurcation_stroke: float = math.inf         # mm, first bifurcation (linearised), inf if not computed/none
     discretisation: tuple = field(default=())    # one dict per layer
     sources: tuple[str, ...] = ()
-    path: Any = None                             # nonlinear.NonlinearCurve when the path was followed
+    path: Any = None                             # fe.path.NonlinearCurve when the path was followed
 
     @property
     def usable_stroke(self) -> float:
@@ -77,7 +77,7 @@ def physics_force_stroke(design: ReboSpec | DoubleSpec, model: PhysicsModel, *,
                          path_level: int = 1) -> PhysicsCurve:
     """The force-stroke curve of a single or double spring from the shell model (see module doc).
     ``path`` (mm) also follows the geometrically nonlinear path with ply contact to that stroke, on a
-    mesh of ``path_level`` (``nonlinear.path_solve``; one layer spec: a double is refused)."""
+    mesh of ``path_level`` (``layer.path.path_solve``; one layer spec: a double is refused)."""
     parts = _parts(design)
     nonlinear = None
     if path is not None:

@@ -23,7 +23,7 @@ stiffer than the later ones, which repeat (SPEC.md, "cyclic test").
   modelled).
 
 A crease spring here also bends its arc when its faces are pushed apart along
-the chord or the bisector (``crease``: 57 % of the energy at rest, the fold 19-22 %),
+the chord or the bisector (``fe.creases.ArcCrease``: 57 % of the energy at rest, the fold 19-22 %),
 and yielding is of the arc's material, so the law acts on all the bending
 modes together: a crease's demand is the fold rotation that would store the
 elastic energy of its fold, twist and opening modes, and all of them keep the
@@ -31,7 +31,7 @@ secant share of the demand's virgin curve (isotropic damage of the crease; the
 chord mode's small stretching part softens with it).
 
 Its constants are a sheet's (``Sheet.crease_yield_deg``, ``crease_softening``;
-0 yield: elastic, every preset).  ``fe.path.cycles`` drives a path solver through
+0 yield: elastic, every preset).  ``fe.cycles.cycles`` drives a path solver through
 loading, unloading and reloading under displacement control; ``reloaded`` is the
 loading a virtual test records after the earlier cycles.
 

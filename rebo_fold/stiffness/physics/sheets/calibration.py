@@ -110,7 +110,6 @@ class PhysicsFit:
 
 
 UNCERTAINTY_FILE = f"calibration_v{VERSION}_uncertainty.json"
-LOG_STEP = 0.05                  # central differences in log(constant): +-5 %
 @lru_cache(maxsize=1)
 def load_uncertainty() -> dict[str, Any] | None:
     """The packaged calibration's uncertainty (``calibration_v1_uncertainty.json``), None if not packaged."""
@@ -236,35 +235,41 @@ def shape_json(name: str, betas: list[float], shares: list[float], record: str, 
 
 
 def provenance(sheet: Sheet) -> dict[str, Any]:
-    """Where the sheet's crease constants come from and what that says of a K: the calibration (``kind``),
-    the constants it fitted (name -> value) and to what, and the model's Hookean share in the virtual
-    paper test against the measured one (the shape caveat every physics K carries, ``caveat``).  The
-    lab's constants (``rebo calibrate``) are read from the sheet: its modulus, and its ends and yield
-    where they are set."""
+    """Where the sheet's crease constants come from and what that says of a K: the calibration (``kind``, and
+    ``name`` as every output names it), the constants it fitted (name -> value) and to what, and the model's
+    Hookean share in the virtual paper test against the measured one (the shape caveat every physics K
+    carries, ``caveat``).  The share is quoted only for the constants and crease behaviour it was measured
+    with; a lab's constants (``rebo calibrate``) are read from its sheet: its modulus, and its ends and
+    yield where they are set."""
     v1 = load_fit()
-    base = dict(v1.constants)
     shape = load_shape()
-    if sheet.calibration_sigma:
-        kind, name = "lab", f"the sheet's own calibration (rebo calibrate, loading {sheet.calibration_loading})"
+    base = dict(v1.constants) if has_v1_creases(sheet) else {}
+    yields = sheet.crease_yield_deg > 0
+    worked = f"; creases yield past {sheet.crease_yield_deg:g} deg" if yields else ""
+    as_measured = not yields and sheet.crease_relaxation == 0 and sheet.end_compliance == 0
+    if sheet.calibration_sigma:                # first, as in uncertainty.calibration_share
+        kind = "lab"
+        name = f"the sheet's own calibration (rebo calibrate, loading {sheet.calibration_loading}){worked}"
         fitted = {**base, "E_MPa": sheet.E_MPa}
         if sheet.end_compliance > 0:
             fitted["end_compliance_mm_per_N"] = sheet.end_compliance
-        if sheet.crease_yield_deg > 0:
+        if yields:
             fitted["crease_yield_deg"] = sheet.crease_yield_deg
-        to, measured = "v1's two to the paper's law, the rest to the lab's own tests", None
+        to = "the lab's own tests" + (" (the crease width and factor: v1's, to the paper's law)" if base else "")
+        measured = None
     elif is_worked_v2(sheet):
-        kind, name = "v2-worked", "calibration v2-worked"
+        kind, name = "v2-worked", f"calibration v2-worked (creases yield past {sheet.crease_yield_deg:g} deg)"
         fitted = {**base, "E_MPa": sheet.E_MPa, "crease_yield_deg": sheet.crease_yield_deg}
         to = "the paper's law at six cone angles: v1's two constants, then E and the yield (softening chosen)"
         measured = shape.get("v2-worked")
     elif sheet.key() == v1.sheet.key():
-        kind, name, fitted = "v1", f"calibration v{v1.version}", base
-        to, measured = "the paper's law at six cone angles (20-45 deg)", shape.get("v1")
-    elif has_v1_creases(sheet):
-        kind, name, fitted = "v1-creases", f"crease constants of calibration v{v1.version}", base
+        kind, name, fitted = "v1", f"calibration v{v1.version}{worked}", base
+        to, measured = "the paper's law at six cone angles (20-45 deg)", shape.get("v1") if as_measured else None
+    elif base:
+        kind, name, fitted = "v1-creases", f"crease constants of calibration v{v1.version}{worked}", base
         to, measured = "the paper's law, on its synthetic paper (this sheet borrows them)", None
     else:
-        kind, name, fitted, to, measured = "user", "user crease constants, uncalibrated", {}, "nothing", None
+        kind, name, fitted, to, measured = "user", f"user crease constants, uncalibrated{worked}", {}, "", None
     floor = shape["measured"]["hookean_share_at_least"]
     measured_text = f"the measured springs over {Fraction(floor).limit_denominator(10)} of theirs"
     if measured is not None:
@@ -276,7 +281,8 @@ def provenance(sheet: Sheet) -> dict[str, Any]:
         share = (f"not measured for these constants; calibration v1's layer is Hookean over "
                  f"{100 * min(v1_shares):.0f}-{100 * max(v1_shares):.0f} % of its travel in the virtual paper "
                  f"test, {measured_text}")
-    constants = (f"{len(fitted)} constants fitted ({', '.join(fitted)}) to {to}" if fitted
+    count = f"{len(fitted)} constant{'s' if len(fitted) > 1 else ''} fitted"
+    constants = (f"{count} ({', '.join(fitted)}) to {to}" if fitted
                  else "no constant fitted: user crease constants, uncalibrated")
     caveat = (f"shape: {share}: it softens from the first millimetre, so its K is the slope at rest and its curve "
               f"is not yet the spring's (docs/physics.md); {constants}")
