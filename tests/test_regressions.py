@@ -170,3 +170,19 @@ def test_a_spec_that_cannot_be_read_says_read_not_write():
     res = CliRunner().invoke(app, ["info", "--spec", "/proc/self/mem"])
     assert res.exit_code == 1
     assert res.stderr.strip() == "rebo: error: cannot read /proc/self/mem: Input/output error"
+
+
+@pytest.mark.parametrize("where", ["project", "part", "stem", "material"])
+def test_a_name_with_a_trailing_newline_is_refused(tmp_path, where):
+    """'$' matches before a final newline: a name of 'rebo\\n' once became a file name with a newline in it."""
+    names = {"project": '"rebo"', "part": '"spring"', "stem": '"rebo"', "material": '"paper"'}
+    names[where] = names[where][:-1] + '\\n"'
+    project = tmp_path / "p.toml"
+    project.write_text(f"[project]\nname = {names['project']}\n[output]\nstem = {names['stem']}\n"
+                       f"[materials.{names['material']}]\nthickness = 0.2\n"
+                       f"[[parts]]\nkind = \"spring\"\npreset = \"juggler\"\nname = {names['part']}\n"
+                       f"material = {names['material']}\n")
+    res = CliRunner().invoke(app, ["build", str(project), "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2, res.output
+    assert len(res.stderr.strip().splitlines()) == 1 and "must be 1-64 letters" in res.stderr
+    assert not (tmp_path / "o").exists()

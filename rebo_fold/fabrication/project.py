@@ -51,7 +51,7 @@ from .beds import BEDS, PAPERS, Size, parse_size
 SHEET_PROFILES = ("laser", "print")
 FORMATS = ("svg", "dxf", "pdf", "tiled", "png")
 DEFAULT_FORMATS = ("svg", "dxf", "pdf", "tiled")
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+_NAME = re.compile(r"\A[A-Za-z0-9][A-Za-z0-9_.-]{0,63}\Z")       # \Z: "$" would let a trailing newline in
 MIN_PDF_MARGIN = 5.0      # the true-size PDF's scale bar lives in the bottom margin
 
 
