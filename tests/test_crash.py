@@ -62,6 +62,25 @@ def test_a_failure_while_writing_leaves_nothing_behind(tmp_path, cache, monkeypa
     assert sorted(p.name for p in out.iterdir()) == ["mine.txt"]
 
 
+def test_a_relative_cache_home_is_ignored(tmp_path, monkeypatch):
+    from rebo_fold.cli.crash import crash_folder
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    monkeypatch.setenv("XDG_CACHE_HOME", "relcache")
+    assert crash_folder() == tmp_path / "home" / ".cache" / "rebo_fold" / "crashes"
+
+
+@pytest.mark.parametrize("value,debug", [("1", True), ("true", True), ("0", False), ("", False), ("no", False)])
+def test_rebo_debug_turns_debugging_on_only_when_it_says_so(cache, monkeypatch, value, debug):
+    monkeypatch.setattr("rebo_fold.jobs.info", _boom)
+    monkeypatch.setenv("REBO_DEBUG", value)
+    res = CliRunner().invoke(app, ["info"])
+    assert res.exit_code == 70
+    assert ("Traceback (most recent call last)" in res.stderr) is debug
+    assert len(res.stderr.strip().splitlines()) > 1 if debug else len(res.stderr.strip().splitlines()) == 1
+
+
 def test_debug_shows_the_traceback_instead(cache, monkeypatch):
     monkeypatch.setattr("rebo_fold.jobs.info", _boom)
     res = CliRunner().invoke(app, ["--debug", "info"])

@@ -33,6 +33,9 @@ def _flags_show_no_type() -> None:
 _flags_show_no_type()
 
 
+DEBUG_ON = ("1", "true", "yes", "on")       # what REBO_DEBUG turns debugging on with ("0", "" and the rest: off)
+
+
 class UserError(Exception):
     """Bad input found by the CLI itself (paths, formats, conflicting flags)."""
 
@@ -85,7 +88,7 @@ class _ReboGroup(TyperGroup):
         except Exception as exc:           # a defect of ours or a dependency's: one line, details in a file
             from .crash import EXIT_INTERNAL, internal_error_line
 
-            if ctx.meta.get("rebo_debug") or os.environ.get("REBO_DEBUG"):
+            if ctx.meta.get("rebo_debug") or os.environ.get("REBO_DEBUG", "").strip().lower() in DEBUG_ON:
                 import traceback
 
                 traceback.print_exception(type(exc), exc, exc.__traceback__, file=sys.stderr)

@@ -26,8 +26,11 @@ EXIT_INTERNAL = 70
 
 
 def crash_folder() -> Path:
-    """``$XDG_CACHE_HOME/rebo_fold/crashes`` (default ``~/.cache``), or the temporary folder."""
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    """``$XDG_CACHE_HOME/rebo_fold/crashes`` (default ``~/.cache``; a relative one is ignored, as the XDG
+    base-directory spec says, so no crash file lands in the working folder), or the temporary folder."""
+    base = os.environ.get("XDG_CACHE_HOME", "")
+    if not os.path.isabs(base):
+        base = os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "rebo_fold" / "crashes"
 
 
