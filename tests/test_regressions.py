@@ -186,3 +186,13 @@ def test_a_name_with_a_trailing_newline_is_refused(tmp_path, where):
     assert res.exit_code == 2, res.output
     assert len(res.stderr.strip().splitlines()) == 1 and "must be 1-64 letters" in res.stderr
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("text", ["lab\U0001F600", 'a "quoted" \\ path', "tab\tnew\nline\x7f\x01", "", "ÆØÅ µm"])
+def test_a_name_the_toolkit_writes_into_toml_reads_back_the_same(text):
+    """rebo calibrate --name 'lab😀' once wrote a surrogate pair escape that TOML refuses."""
+    import tomllib
+
+    from rebo_fold.tomlfile import toml_string
+
+    assert tomllib.loads(f"name = {toml_string(text)}")["name"] == text

@@ -125,7 +125,9 @@ def calibration_plan(thickness: float = 0.2, progress=None, allow_large: bool = 
 
 def _spec_toml(name: str, spec: Any) -> str:
     fields = {k: v for k, v in spec.to_dict().items() if isinstance(v, (int, float, str)) and not isinstance(v, bool)}
-    body = "\n".join(f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in fields.items())
+    from ..tomlfile import toml_string
+
+    body = "\n".join(f"{k} = {v!r}" if not isinstance(v, str) else f"{k} = {toml_string(v)}" for k, v in fields.items())
     return (f"# calibration kit specimen {name}: its test goes beside this file as {name}.csv "
             "(stroke mm, force N)\n[spring]\n" + body + "\n")
 

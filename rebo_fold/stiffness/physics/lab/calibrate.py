@@ -63,6 +63,7 @@ from typing import Any
 import numpy as np
 
 from ....errors import SpecError
+from ....tomlfile import toml_string
 from .records import FITS, MIN_SPREAD, YIELDS, LabTest
 
 
@@ -454,8 +455,9 @@ def sheet_toml(cal: LabCalibration) -> str:
                      f"{r['calibrated_N_per_m']:.1f} N/m ({r['residual']:+.1%}{spread})")
     for note in cal.notes:
         lines.append(f"# note: {note}")
-    lines += ["[sheet]", f"name = {_q(sh.name)}", f"source = {_q(sh.source)}", f"E_MPa = {sh.E_MPa!r}",
-              f"nu = {sh.nu!r}", f"thickness = {sh.thickness!r}", f"crease_width = {sh.crease_width!r}",
+    lines += ["[sheet]", f"name = {toml_string(sh.name)}", f"source = {toml_string(sh.source)}",
+              f"E_MPa = {sh.E_MPa!r}", f"nu = {sh.nu!r}", f"thickness = {sh.thickness!r}",
+              f"crease_width = {sh.crease_width!r}",
               f"crease_factor = {sh.crease_factor!r}", f"density = {sh.density!r}",
               f"end_compliance_mm_per_N = {sh.end_compliance!r}", f"crease_relaxation = {sh.crease_relaxation!r}",
               f"crease_yield_deg = {sh.crease_yield_deg!r}", f"crease_softening = {sh.crease_softening!r}"]
@@ -464,12 +466,6 @@ def sheet_toml(cal: LabCalibration) -> str:
                   f"calibration_relative_sigma = {[g for _, g in sh.calibration_sigma]!r}",
                   f"calibration_loading = {sh.calibration_loading}"]
     return "\n".join(lines) + "\n"
-
-
-def _q(text: str) -> str:
-    import json
-
-    return json.dumps(text)
 
 
 __all__ = ["LabCalibration", "as_tested", "calibrate", "check_fit", "check_yields", "enough_tests", "fit_constants",
