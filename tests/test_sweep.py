@@ -136,18 +136,38 @@ def test_the_cli_writes_the_table_pictures_and_manifest_and_a_rerun_resumes(tmp_
     assert other.exit_code == 2 and "another run" in other.stderr
 
 
-def test_sweep_refusals_come_before_any_work(tmp_path):
+def test_sweep_refusals_come_before_any_work(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     for args, words in ((["--grid", "E_MPa=1000,2000"], "only the physics model"),
                         (["--grid", "cone_angle=20,30", "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"],
                          "local cluster's workers"),
                         (["--grid", "cone_angle=20:45:0.025", "--grid", "tuck=0:10:0.01"], "more than the 1,000,000"),
                         (["--model", "physics", "--grid", "cone_angle=20:45:0.05", "--grid", "n_sides=4:12:1"],
-                         "estimated seconds")):
+                         "estimated seconds"),
+                        (["--grid", "cone_angle=0:1:1e-320"], "more values than a float counts"),       # was exit 70
+                        (["--grid", "cone_angle=-1.7e308:1.7e308:1e308"], "more values than a float counts"),
+                        (["--model", "physics", "--grid", "sheet=unobtainium,pet-film"],
+                         "'unobtainium' is not a preset"),
+                        (["--grid", "inner.cone_angle=20,30"], "the base is a single layer"),    # every row refused
+                        (["--grid", "cone_angle=20,30", "--workers", "512"], "--workers"),
+                        (["--model", "physics", "--level", "converged", "--spec", "specimen.toml",
+                          "--grid", "cone_angle=20:45:0.01", "--workers", str(os.cpu_count())], "estimated seconds")):
         t = time.perf_counter()
+        (tmp_path / "specimen.toml").write_text("[spring]\nn_layers = 8\ncone_angle = 35\ntuck = 6\n")
         res = CliRunner().invoke(app, ["sweep", *args, "--out", str(tmp_path / "o")])
         assert res.exit_code == 2 and words in res.stderr, res.output
         assert time.perf_counter() - t < 5
         assert not (tmp_path / "o").exists()
+
+
+def test_allow_large_lifts_the_bound_on_the_designs_of_a_study(monkeypatch):
+    from rebo_fold.jobs import bounds, study
+
+    monkeypatch.setattr(bounds, "SWEEP_POINTS", bounds.Bound("designs in the study", 10, "-", "grid", "fewer", "fewer"))
+    with pytest.raises(bounds.WorkTooLarge, match="--allow-large"):
+        study._points(["cone_angle=20:45"], 20, 0)
+    assert len(study._points(["cone_angle=20:45"], 20, 0, allow_large=True)[1]) == 20
+    assert len(study._points(["cone_angle=20:39:1"], None, 0, allow_large=True)[1]) == 20
 
 
 # -- resumable after a SIGKILL ------------------------------------------------------------------------

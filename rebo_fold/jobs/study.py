@@ -28,19 +28,35 @@ class SweepValues:
     reused: int                 # designs found in the store from an earlier (perhaps killed) run
 
 
-def _points(axes: Sequence[str], sample: int | None, seed: int) -> tuple[list[Any], list[dict[str, Any]]]:
+MAX_SAMPLE = 10 ** 8          # a sample even --allow-large does not draw (its table alone would be ~20 GB)
+
+
+def _points(axes: Sequence[str], sample: int | None, seed: int,
+            allow_large: bool = False) -> tuple[list[Any], list[dict[str, Any]]]:
     from ..sweeps.grid import grid_points, parse_axis, sample_points
     from ..validate import whole
 
     if not axes:
         raise SpecError("grid", "names no parameter to vary", "--grid cone_angle=20:45:5")
     if sample is not None:
-        sample = whole(sample, "sample", 1, bounds.SWEEP_POINTS.limit, example=100)
+        sample = whole(sample, "sample", 1, MAX_SAMPLE, example=100)
+        bounds.SWEEP_POINTS.check(sample, allow_large)
         parsed = [parse_axis(a, sampled=True) for a in axes]
         return parsed, sample_points(parsed, sample, whole(seed, "seed", 0, 2**32 - 1, example=0))
     parsed = [parse_axis(a) for a in axes]
-    bounds.SWEEP_POINTS.check(math.prod(len(a.values) for a in parsed))
+    bounds.SWEEP_POINTS.check(math.prod(len(a.values) for a in parsed), allow_large)
     return parsed, grid_points(parsed)
+
+
+def _check_layers(design: Any, names: Sequence[str]) -> None:
+    """An axis of one layer (``outer.FIELD``) needs a double base: else every row would be refused."""
+    if hasattr(design, "parts") and "outer" in design.parts():
+        return
+    for name in names:
+        layer, _, field = name.rpartition(".")
+        if layer:
+            raise SpecError("grid", f"{name} sets one layer of a double design, but the base is a single layer",
+                            f"{field}=... without {layer}., or a double base (--preset juggler)")
 
 
 def study_id(design: Any, axes: Sequence[str], sample: int | None, seed: int, model: Any) -> str:
@@ -103,13 +119,17 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     from ..validate import number, whole
 
     say = progress or (lambda *_a, **_k: None)
-    parsed, points = _points(axes, sample, seed)
+    parsed, points = _points(axes, sample, seed, allow_large)
     names = [a.name for a in parsed]
+    _check_layers(design, names)
     if scheduler is not None and (workers is not None or threads != 1):
         raise SpecError("workers" if workers is not None else "threads",
                         "sets the local cluster's workers; a cluster at scheduler keeps its own", "leaving it out")
-    if workers is not None:
-        workers = whole(workers, "workers", 1, 512, example=2)
+    import os
+
+    cpus = os.cpu_count() or 1
+    if workers is not None:            # more processes than cores only slows the study (and once fooled its bound)
+        workers = whole(workers, "workers", 1, cpus, example=min(2, cpus))
     threads = whole(threads, "threads", 1, 256, example=1)
     if timeout is not None:
         timeout = number(timeout, "timeout", 0.1, 7 * 86400.0, unit="s", example=600)
@@ -126,11 +146,9 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     todo = [(i, p) for i, (p, k) in enumerate(zip(points, keys)) if k not in done]
     reused = len(points) - len(todo)
     if todo:
-        import os
-
         cost = estimated_seconds(study, [p for _, p in todo])
         if scheduler is None:          # refused before a cluster starts; a user's cluster is asked its size
-            bounds.SWEEP_SECONDS.check(cost / (workers or os.cpu_count() or 1), allow_large)
+            bounds.SWEEP_SECONDS.check(cost / (workers or cpus), allow_large)
         if force:
             rows.clear()
         with engine.client(scheduler, workers, threads) as client:

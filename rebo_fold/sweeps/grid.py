@@ -60,6 +60,18 @@ def _number(text: str, name: str) -> float:
     return value
 
 
+def _check_sheets(names: tuple[str, ...]) -> None:
+    """Each a preset sheet or a sheet file that is there, so a typo is refused before any row is solved."""
+    from pathlib import Path
+
+    from ..stiffness.physics.sheets.presets import PRESETS
+
+    for n in names:
+        if n not in PRESETS and not (n.endswith(".toml") and Path(n).is_file()):
+            raise SpecError("grid", f"sheet: {n!r} is not a preset sheet or a sheet .toml file that exists",
+                            "--grid sheet=" + ",".join(PRESETS[:2]))
+
+
 def _cast(name: str, value: float) -> Any:
     field = name.rpartition(".")[2]
     if field in WHOLE:
@@ -79,7 +91,9 @@ def parse_axis(text: str, sampled: bool = False) -> Axis:
     if name == "sheet":
         if sampled or ":" in values:
             raise SpecError("grid", "sheet takes a list of sheet names, not a range", "--grid sheet=NAME,NAME")
-        return Axis(name, tuple(dict.fromkeys(v.strip() for v in values.split(",") if v.strip())))
+        sheets = tuple(dict.fromkeys(v.strip() for v in values.split(",") if v.strip()))
+        _check_sheets(sheets)
+        return Axis(name, sheets)
     if ":" in values:
         parts = [_number(p, name) for p in values.split(":")]
         if sampled:
@@ -90,10 +104,13 @@ def parse_axis(text: str, sampled: bool = False) -> Axis:
             raise SpecError("grid", f"{name}: a grid range is START:STOP:STEP with STEP > 0 and STOP >= START",
                             f"{name}=20:45:5")
         start, stop, step = parts
-        count = math.floor((stop - start) / step + 1e-9) + 1
-        if count > MAX_AXIS_VALUES:
-            raise SpecError("grid", f"{name}: {count:,} values, more than {MAX_AXIS_VALUES:,} on one axis",
-                            f"a step of {(stop - start) / 100:g}")
+        steps = (stop - start) / step if math.isfinite(stop - start) else math.inf     # inf: a span or step
+        if not steps < MAX_AXIS_VALUES:                   # beyond floats' range, caught before floor() overflows
+            many = f"{math.floor(steps) + 1:,} values" if math.isfinite(steps) else "more values than a float counts"
+            span = stop - start
+            step_hint = f"a step of {span / 100:g}" if math.isfinite(span) and span > 0 else f"{name}=20:45:5"
+            raise SpecError("grid", f"{name}: {many}, more than {MAX_AXIS_VALUES:,} on one axis", step_hint)
+        count = math.floor(steps + 1e-9) + 1
         return Axis(name, tuple(_cast(name, round(start + i * step, 12)) for i in range(count)))
     if sampled:
         raise SpecError("grid", f"{name}: --sample draws from ranges LOW:HIGH", f"{name}=20:45")
