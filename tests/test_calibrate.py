@@ -4,6 +4,7 @@ constants plus noise come back out of `rebo calibrate`), the refusals, and the k
 from __future__ import annotations
 
 import json
+import warnings
 
 import numpy as np
 import pytest
@@ -288,3 +289,58 @@ def test_a_yield_whose_virtual_tests_fail_is_left_out_of_the_search_and_said(mon
     broken = {10.0, 30.0, 40.0}
     with pytest.raises(SpecError, match=r"yields: the virtual tests could be solved at 1 of the 4 crease yields"):
         lab_module.calibrate(tests, fit=("modulus", "yield"), yields=(10.0, 20.0, 30.0, 40.0))
+
+
+def _record() -> tuple[np.ndarray, np.ndarray]:
+    s = np.linspace(0.0, 5.0, 60)
+    return s, np.maximum(s - 0.3, 0.0) * 7.0
+
+
+def _machine(names: str = '"Time","Extension","Load"', sep: str = ",", comma: bool = False, preamble: str = "") -> str:
+    s, f = _record()
+    rows = [sep.join(f"{v:.4f}" for v in (0.1 * i, a, b)) for i, (a, b) in enumerate(zip(s, f))]
+    if comma:
+        rows = [r.replace(".", ",") for r in rows]
+    return preamble + names + "\n" + sep.join(['"(s)"', '"(mm)"', '"(N)"']) + "\n" + "\n".join(rows) + "\n"
+
+
+# what testing software writes: a preamble of its own lines, semicolons with decimal commas, UTF-16 either way
+LAB_EXPORTS = {
+    "instron-preamble": lambda: _machine(preamble="Test Method: Compression.msm\nSample ID: b45n2\n").encode(),
+    "semicolon-decimal-comma": lambda: _machine('"Time";"Extension";"Load"', ";", comma=True).encode(),
+    "tab-decimal-comma-german": lambda: _machine("Zeit\tStandardweg\tStandardkraft", "\t", comma=True).encode(),
+    "utf16-le-bom": lambda: _machine(preamble="Test Method: Compression.msm\n").encode("utf-16"),
+    "utf16-be-bom": lambda: b"\xfe\xff" + _machine().encode("utf-16-be"),
+    "utf8-bom": lambda: b"\xef\xbb\xbf" + _machine().encode(),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(LAB_EXPORTS))
+def test_the_files_labs_really_export_are_read_as_the_same_record(tmp_path, kind):
+    plain = tmp_path / "plain.csv"
+    s, f = _record()
+    plain.write_text("stroke_mm,force_N\n" + "".join(f"{a:.4f},{b:.4f}\n" for a, b in zip(s, f)))
+    (tmp_path / f"{kind}.csv").write_bytes(LAB_EXPORTS[kind]())
+    ref, got = read_curve(plain), read_curve(tmp_path / f"{kind}.csv")
+    np.testing.assert_allclose(got.strokes, ref.strokes, atol=1e-12)
+    np.testing.assert_allclose(got.forces, ref.forces, atol=1e-12)
+    assert got.format.startswith("testing-machine CSV") and got.rows == len(s)
+
+
+@pytest.mark.parametrize("content, words", [
+    ('t\n"' + "x" * 200_000 + '"\n', "is not a CSV the toolkit reads"),                 # was exit 70
+    ("\0" * 100_000, "NUL characters"),                                                   # was exit 70
+    ("Extension (mm),Load (kN)\n" + "".join(f"{i},{i * 1e306}\n" for i in range(20)), "beyond the 1e+06 N"),
+    ("stroke,force\n" + "".join(f"{i * 1e-320},{i}\n" for i in range(20)), "less than 0.001 mm"),   # LinAlgError
+    ("Extension (m),Load (N)\n" + "".join(f"{i * 1e306},{i}\n" for i in range(20)), "beyond the 10000 mm"),
+    ("stroke,force\n" + "".join(f"{i * 1e300},{i * 1e300}\n" for i in range(20)), "beyond"),
+])
+def test_a_hostile_record_is_one_line_and_no_warning(tmp_path, content, words):
+    (tmp_path / "t.csv").write_text(content)
+    (tmp_path / "t.toml").write_text("[spring]\ncone_angle = 45\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                     # a RuntimeWarning before the error line fails here
+        res = runner.invoke(app, ["calibrate", str(tmp_path / "t.csv"), "--fit", "modulus"])
+    assert res.exit_code == 2, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], res.stderr

@@ -196,3 +196,20 @@ def test_a_name_the_toolkit_writes_into_toml_reads_back_the_same(text):
     from rebo_fold.tomlfile import toml_string
 
     assert tomllib.loads(f"name = {toml_string(text)}")["name"] == text
+
+
+@pytest.mark.parametrize("content", [
+    'beta,k\n"' + "x" * 200_000 + '",1\n',                                  # past the csv module's field limit
+    "\0" * 10_000,                                                          # NUL bytes
+    "beta,k\n20,1e308\n30,1.5e308\n40,1e308\n",                            # finite, but overflows the fit
+    "1" * (2 * 1024 * 1024),                                                # 2 MB: over the size cap
+])
+def test_a_hostile_calibration_csv_is_one_line_and_no_warning(tmp_path, content):
+    import warnings
+
+    (tmp_path / "c.csv").write_text(content)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = CliRunner().invoke(app, ["stiffness", "--calibration", str(tmp_path / "c.csv")])
+    assert res.exit_code == 2, res.output
+    assert len(res.stderr.strip().splitlines()) == 1 and res.stderr.startswith("rebo: error: --calibration")

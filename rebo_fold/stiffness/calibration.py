@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,8 @@ from .model import SPECIMEN, Domain, LinearBetaLaw, bands_around
 
 MIN_POINTS = 3        # two points always give R^2 = 1: no evidence of a linear law
 GEOMETRY_KEYS = tuple(SPECIMEN)
+MAX_BYTES = 1024 * 1024      # as every TOML the toolkit reads (tomlfile)
+MAX_STIFFNESS = 1e7          # N/m: no REBO spring comes near it (the paper's are hundreds)
 
 
 def fit_calibration(points: Iterable[tuple[float, float]], *, geometry: Mapping[str, float] | None = None,
@@ -49,8 +52,9 @@ def fit_calibration(points: Iterable[tuple[float, float]], *, geometry: Mapping[
     beta, k = pts[:, 0], pts[:, 1]
     if not np.all((beta > 0) & (beta < 90)):
         raise SpecError("calibration", "cone angles must lie in (0, 90) deg", "beta_deg = 30")
-    if not np.all(k > 0):
-        raise SpecError("calibration", "stiffness values must be > 0 N/m", "stiffness_N_per_m = 400")
+    if not np.all((k > 0) & (k <= MAX_STIFFNESS)):
+        raise SpecError("calibration", f"stiffness values must be > 0 and <= {MAX_STIFFNESS:g} N/m",
+                        "stiffness_N_per_m = 400")
     if len(np.unique(beta)) < 2:
         raise SpecError("calibration", "all points share one cone angle; the slope is undefined",
                         "springs at two or more cone angles")
@@ -85,9 +89,13 @@ def _parse_csv(text: str) -> tuple[list[tuple[float, float]], dict[str, Any]]:
             continue
         if stripped:
             rows.append(line)
-    reader = csv.reader(io.StringIO("\n".join(rows)))
+    try:
+        table = list(csv.reader(io.StringIO("\n".join(rows))))
+    except csv.Error as exc:                  # a cell past the csv module's field limit, a NUL byte
+        raise SpecError("calibration", f"is not a CSV the toolkit reads ({exc})",
+                        "beta_deg,stiffness_N_per_m") from None
     points = []
-    for i, row in enumerate(reader):
+    for i, row in enumerate(table):
         if len(row) < 2:
             raise SpecError("calibration", f"row {i + 1} has {len(row)} column(s)", "beta_deg,stiffness_N_per_m")
         try:
@@ -131,6 +139,9 @@ def load_calibration(path: str | Path) -> LinearBetaLaw:
     else:
         if not path.is_file():
             raise SpecError("--calibration", f"file {path} not found", "a .csv or .toml file")
+        if path.stat().st_size > MAX_BYTES:
+            raise SpecError("--calibration", f"{path} is over {MAX_BYTES // 1024} KiB; a calibration is a few "
+                            "measured springs", "a .csv of beta_deg,stiffness_N_per_m rows")
         try:
             points, meta = _parse_csv(path.read_text(encoding="utf-8"))
         except UnicodeDecodeError:
@@ -143,4 +154,6 @@ def load_calibration(path: str | Path) -> LinearBetaLaw:
             geometry[key] = float(value)
         except (TypeError, ValueError):
             raise SpecError(f"calibration.{key}", f"= {value!r} is not a number", f"{key} = 1") from None
+        if not math.isfinite(geometry[key]):
+            raise SpecError(f"calibration.{key}", f"= {value!r} is not a finite number", f"{key} = 1")
     return fit_calibration(points, geometry=geometry, material=material, name=name, source=str(path))
