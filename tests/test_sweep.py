@@ -255,3 +255,15 @@ def test_design_confirms_on_dask_with_the_same_answers_as_in_turn():
         parallel = design_physics(8000, model=PhysicsModel(), space=space, map_fn=dask_map)
     assert [d.to_dict() for d in parallel.designs] == [d.to_dict() for d in serial.designs]
     assert serial.designs
+
+
+@pytest.mark.parametrize("address", ["garbage", "nonsense", "tcp://127.0.0.1:notaport", "inproc://x",
+                                     "http://127.0.0.1:8786", "", "ucx://127.0.0.1:8786", "tls://127.0.0.1:8786",
+                                     "tcp://127.0.0.1:8786\nx", "tcp://127.0.0.1:0", "tcp://127.0.0.1:99999"])
+def test_a_malformed_scheduler_is_one_line_before_any_work(tmp_path, address):
+    res = CliRunner().invoke(app, ["sweep", "--grid", "cone_angle=20,30", "--scheduler", address,
+                                   "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "is not a Dask scheduler's address tcp://HOST:PORT" in lines[0], res.stderr
+    assert "not a declared dependency" not in res.stderr and not (tmp_path / "o").exists()

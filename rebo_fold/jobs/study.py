@@ -119,6 +119,8 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     from ..validate import number, whole
 
     say = progress or (lambda *_a, **_k: None)
+    if scheduler is not None:
+        engine.check_scheduler(scheduler)      # before any work: a malformed address is not a dependency's fault
     parsed, points = _points(axes, sample, seed, allow_large)
     names = [a.name for a in parsed]
     _check_layers(design, names)

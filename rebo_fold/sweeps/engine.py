@@ -10,6 +10,7 @@ the workers keep the environment their owner gave them.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
@@ -29,20 +30,37 @@ def _distributed() -> Any:
     return distributed
 
 
+SCHEDULER = re.compile(r"\Atcp://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9.-]{0,252}))(?::(\d{1,5}))\Z")
+SCHEDULER_EXAMPLE = "the address `dask scheduler` prints, such as tcp://127.0.0.1:8786"
+
+
+def check_scheduler(scheduler: Any) -> str:
+    """``scheduler`` if it is a Dask scheduler's address, ``tcp://HOST:PORT``; a SpecError otherwise (what
+    distributed makes of a malformed one is an exception of its own, not an answer)."""
+    m = SCHEDULER.match(scheduler) if isinstance(scheduler, str) else None
+    if m is None or not 1 <= int(m.group(2)) <= 65535:
+        shown = repr(scheduler).replace("\n", "\\n")
+        raise SpecError("scheduler", f"= {shown} is not a Dask scheduler's address tcp://HOST:PORT (port 1-65535)",
+                        SCHEDULER_EXAMPLE)
+    return scheduler
+
+
 @contextmanager
 def client(scheduler: str | None = None, workers: int | None = None, threads: int = 1) -> Iterator[Any]:
     """A Dask client: on a new local cluster, or connected to ``scheduler`` (``tcp://HOST:PORT``)."""
     import logging
 
+    if scheduler is not None:
+        check_scheduler(scheduler)
     distributed = _distributed()
     import dask
 
     if scheduler is not None:
         try:
             c = distributed.Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:
             raise SpecError("scheduler", f"= {scheduler!r}: no Dask scheduler answers there ({exc})",
-                            "the address `dask scheduler` prints, such as tcp://127.0.0.1:8786") from None
+                            SCHEDULER_EXAMPLE) from None
         try:
             yield c
         finally:
