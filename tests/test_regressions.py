@@ -213,3 +213,10 @@ def test_a_hostile_calibration_csv_is_one_line_and_no_warning(tmp_path, content)
         res = CliRunner().invoke(app, ["stiffness", "--calibration", str(tmp_path / "c.csv")])
     assert res.exit_code == 2, res.output
     assert len(res.stderr.strip().splitlines()) == 1 and res.stderr.startswith("rebo: error: --calibration")
+
+
+@pytest.mark.parametrize("columns", ["99999999", "-5", "wide"])
+def test_an_absurd_terminal_width_does_not_pad_the_help(columns):
+    res = CliRunner().invoke(app, ["pattern", "--help"], env={"COLUMNS": columns})
+    assert res.exit_code == 0 and "--cone-angle" in res.output
+    assert len(res.output) < 100_000                       # 99999999 once wrote 500 MB of padded lines

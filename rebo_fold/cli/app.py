@@ -32,6 +32,21 @@ def _flags_show_no_type() -> None:
 
 _flags_show_no_type()
 
+MAX_COLUMNS = 500        # a terminal wider than this is a typo or an attack: help once padded 500 MB of spaces
+
+
+def _sane_columns() -> None:
+    """Clamp ``COLUMNS`` (which rich pads every help line to) to a width a terminal has."""
+    text = os.environ.get("COLUMNS", "")
+    if text.strip():
+        try:
+            width = int(text)
+        except ValueError:
+            width = 0
+        if not 20 <= width <= MAX_COLUMNS:
+            os.environ["COLUMNS"] = str(MAX_COLUMNS if width > MAX_COLUMNS else 80)
+
+
 
 DEBUG_ON = ("1", "true", "yes", "on")       # what REBO_DEBUG turns debugging on with ("0", "" and the rest: off)
 
@@ -44,6 +59,10 @@ class _ReboGroup(TyperGroup):
     """Turns every user error into one line on stderr and exit code 2 (1 for environment faults)."""
 
     _command: Any = None
+
+    def main(self, *args: Any, **kwargs: Any) -> Any:
+        _sane_columns()                      # before help or any refusal is laid out at that width
+        return super().main(*args, **kwargs)
 
     def resolve_command(self, ctx: Any, args: Any) -> Any:
         name, cmd, rest = super().resolve_command(ctx, args)
