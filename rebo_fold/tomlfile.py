@@ -11,6 +11,7 @@ arrays, inline tables or dotted keys.
 from __future__ import annotations
 
 import os
+import re
 import stat
 from pathlib import Path
 from typing import Any
@@ -50,7 +51,10 @@ def read_toml(path: str | Path, parameter: str, example: str = "a path to a .tom
     if len(raw) > MAX_BYTES:          # a file that lies about its size (/proc, a pipe)
         raise SpecError(parameter, f"{path} holds more than the {MAX_BYTES} bytes a TOML input may be", example)
     try:
-        data = tomllib.loads(raw.decode("utf-8"))
+        text = raw.decode("utf-8")
+        if _deepest_key(text) > MAX_DEPTH:    # before the parser, which spends gigabytes on a long dotted key
+            raise SpecError(parameter, f"{path} is nested deeper than {MAX_DEPTH} levels", DEPTH_EXAMPLE)
+        data = tomllib.loads(text)
     except UnicodeDecodeError:
         raise SpecError(parameter, f"{path} is not UTF-8 text", example) from None
     except tomllib.TOMLDecodeError as exc:
@@ -59,6 +63,16 @@ def read_toml(path: str | Path, parameter: str, example: str = "a path to a .tom
         raise SpecError(parameter, f"{path} is nested deeper than {MAX_DEPTH} levels", DEPTH_EXAMPLE) from None
     check_depth(data, parameter, str(path))
     return data
+
+
+_STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"|\'[^\'\n]*\'')
+_DOTTED = re.compile(r"[A-Za-z0-9_-]+(?:[ \t]*\.[ \t]*[A-Za-z0-9_-]+)+")
+
+
+def _deepest_key(text: str) -> int:
+    """The most parts of a dotted key in ``text`` (strings read as one part): a bound checked on the text."""
+    bare = _STRING.sub("s", text)
+    return max((m.group(0).count(".") + 1 for m in _DOTTED.finditer(bare)), default=1)
 
 
 def check_depth(data: Any, parameter: str, where: str = "the input") -> None:

@@ -110,7 +110,10 @@ def test_a_required_input_left_out_is_named_with_what_to_type(args, line):
 NOT_A_TABLE = ["spring = 5", "spring = 'x'", "spring = []", "spring = [1,2]", "outer = 5\ninner = 5",
                "outer = {}\ninner = 5"]
 TOO_DEEP = {"array": "x = " + "[" * 200_000 + "]" * 200_000, "inline": "x = " + "{a = " * 5000 + "1" + "}" * 5000,
-            "dotted": ".".join(["a"] * 20_000) + " = 1"}
+            "dotted": ".".join(["a"] * 20_000) + " = 1",
+            # refused on the text, before the parser, which took 1.6 GB at 20,000 parts and ~500,000 fit in 1 MiB
+            "dotted-1MiB": ".".join(["a"] * 500_000) + " = 1", "header": "[" + ".".join(["a"] * 5000) + "]",
+            "quoted": ".".join(['"a"'] * 5000) + " = 1"}
 
 
 def _spec(tmp_path, text: str) -> str:
@@ -132,7 +135,9 @@ def test_a_robot_table_that_is_not_a_table_is_refused(tmp_path, text):
 @pytest.mark.parametrize("kind", sorted(TOO_DEEP))
 def test_deeply_nested_toml_is_refused_with_the_depth_limit(tmp_path, kind):
     args = ["info", "--spec", _spec(tmp_path, TOO_DEEP[kind])]
+    t = time.perf_counter()
     assert run_and_classify(args) == "refused"
+    assert time.perf_counter() - t < 5
     assert "nested deeper than 16 levels" in CliRunner().invoke(app, args).stderr
 
 
