@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import typing
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -67,13 +68,15 @@ def takes_design(command: Callable[..., Any]) -> Callable[..., Any]:
     """Give ``command`` the design flags (``--preset``, ``--spec`` and ``SPEC_FLAGS``) where its ``design``
     parameter stands; it is called with ``design=DesignFlags(...)`` of what was typed."""
     signature = inspect.signature(command)
+    hints = typing.get_type_hints(command, include_extras=True)     # resolved: every typer reads them so
     flags = [inspect.Parameter("preset", inspect.Parameter.KEYWORD_ONLY, default=None, annotation=PresetOpt),
              inspect.Parameter("spec", inspect.Parameter.KEYWORD_ONLY, default=None, annotation=SpecFileOpt)]
     flags += [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=option)
               for name, _, option in SPEC_FLAGS]
     params: list[inspect.Parameter] = []
     for p in signature.parameters.values():
-        params += flags if p.name == "design" else [p.replace(kind=inspect.Parameter.KEYWORD_ONLY)]
+        params += flags if p.name == "design" else [
+            p.replace(kind=inspect.Parameter.KEYWORD_ONLY, annotation=hints.get(p.name, p.annotation))]
 
     @functools.wraps(command)
     def run(**typed: Any) -> Any:
@@ -81,7 +84,6 @@ def takes_design(command: Callable[..., Any]) -> Callable[..., Any]:
         flags_ = DesignFlags(typed.pop("preset"), typed.pop("spec"), {k: v for k, v in given.items() if v is not None})
         return command(design=flags_, **typed)
 
-    run.__signature__ = signature.replace(parameters=params)  # type: ignore[attr-defined]
-    run.__annotations__ = {k: v for k, v in command.__annotations__.items() if k != "design"} | {
-        p.name: p.annotation for p in flags}
+    run.__signature__ = signature.replace(parameters=params, return_annotation=hints.get("return", None))  # type: ignore[attr-defined]
+    run.__annotations__ = {p.name: p.annotation for p in params} | {"return": hints.get("return", None)}
     return run
