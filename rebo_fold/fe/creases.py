@@ -74,6 +74,13 @@ class CreaseLaw(Protocol):
         ...
 
 
+def linear_resultants(kt, kr, d, phi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The linear spring's push ``kt d``, moment ``kr phi`` and the energy (S, P) of its bending modes (fold,
+    twist and the arc's opening along chord and bisector: all but the shear along the axis)."""
+    push, moment = kt * d, kr * phi
+    return push, moment, 0.5 * (push[1:] * d[1:]).sum(0) + 0.5 * vec3.dot(moment, phi)
+
+
 def arc_moments(rho: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray]:
     """Second moments I_c (chord force) and I_b (bisector force) of the arc about its elastic centre (mm^3)."""
     a = np.maximum(np.asarray(rho, dtype=float) / 2.0, 1e-12)
@@ -114,8 +121,7 @@ class ArcCrease:
         return np.zeros(n)
 
     def resultants(self, kt, kr, d, phi, history):
-        push, moment = kt * d, kr * phi
-        bent = 0.5 * (push[1:] * d[1:]).sum(0) + 0.5 * vec3.dot(moment, phi)
+        push, moment, bent = linear_resultants(kt, kr, d, phi)
         return push, moment, 0.5 * push[0] * d[0] + bent
 
     def commit(self, kt, kr, d, phi, history):
@@ -155,22 +161,20 @@ class YieldingCrease:
         return self.envelope(worked) / worked
 
     @staticmethod
-    def demand(kr, push, d, moment, phi) -> np.ndarray:
-        """(S, P) the fold rotation (rad) that would store the elastic energy of the bending modes."""
-        bent = (push[1:] * d[1:]).sum(0) + vec3.dot(moment, phi)
-        return np.sqrt(np.maximum(bent, 0.0) / kr[0])
+    def demand(kr, bent) -> np.ndarray:
+        """(S, P) the fold rotation (rad) that would store ``bent``, the elastic energy of the bending modes."""
+        return np.sqrt(np.maximum(2.0 * bent, 0.0) / kr[0])
 
     def resultants(self, kt, kr, d, phi, history):
-        push, moment = kt * d, kr * phi
-        bent = 0.5 * (push[1:] * d[1:]).sum(0) + 0.5 * vec3.dot(moment, phi)
-        keep = self.secant(np.maximum(history, self.demand(kr, push, d, moment, phi)))
+        push, moment, bent = linear_resultants(kt, kr, d, phi)
+        keep = self.secant(np.maximum(history, self.demand(kr, bent)))
         push[1:] *= keep
         moment *= keep
         bent *= keep
         return push, moment, 0.5 * push[0] * d[0] + bent
 
     def commit(self, kt, kr, d, phi, history):
-        return np.maximum(history, self.demand(kr, kt * d, d, kr * phi, phi)[0])
+        return np.maximum(history, self.demand(kr, linear_resultants(kt, kr, d, phi)[2])[0])
 
 
 def crease_frames(axis: np.ndarray, into_a: np.ndarray, into_b: np.ndarray, normal_a: np.ndarray) -> np.ndarray:
