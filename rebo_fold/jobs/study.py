@@ -48,17 +48,6 @@ def _points(axes: Sequence[str], sample: int | None, seed: int,
     return parsed, grid_points(parsed)
 
 
-def _check_layers(design: Any, names: Sequence[str]) -> None:
-    """An axis of one layer (``outer.FIELD``) needs a double base: else every row would be refused."""
-    if hasattr(design, "parts") and "outer" in design.parts():
-        return
-    for name in names:
-        layer, _, field = name.rpartition(".")
-        if layer:
-            raise SpecError("grid", f"{name} sets one layer of a double design, but the base is a single layer",
-                            f"{field}=... without {layer}., or a double base (--preset juggler)")
-
-
 def study_id(design: Any, axes: Sequence[str], sample: int | None, seed: int, model: Any) -> str:
     """What names a study in its manifest (the base design, the axes, the sample and the model), so a rerun
     of the same study may replace its own table."""
@@ -115,7 +104,7 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
     from ..sweeps import engine
     from ..sweeps.grid import SHEET_FIELDS
     from ..sweeps.store import RowStore
-    from ..sweeps.task import Study, key_of, solve_point
+    from ..sweeps.task import Study, check_layer_axis, key_of, solve_point
     from ..validate import number, whole
 
     say = progress or (lambda *_a, **_k: None)
@@ -123,7 +112,9 @@ def sweep(design: Any, axes: Sequence[str], *, sample: int | None = None, seed: 
         engine.check_scheduler(scheduler)      # before any work: a malformed address is not a dependency's fault
     parsed, points = _points(axes, sample, seed, allow_large)
     names = [a.name for a in parsed]
-    _check_layers(design, names)
+    double = "outer" in design.to_dict()
+    for name in names:                 # a one-layer axis on a single base: every row would be refused
+        check_layer_axis(name, double)
     if scheduler is not None and (workers is not None or threads != 1):
         raise SpecError("workers" if workers is not None else "threads",
                         "sets the local cluster's workers; a cluster at scheduler keeps its own", "leaving it out")

@@ -59,19 +59,25 @@ class Study:
         return VALIDATION[self.kind]
 
 
+def check_layer_axis(name: str, double: bool) -> None:
+    """An axis of one layer (``outer.FIELD``) needs a double base: refused on a single one."""
+    layer, _, field = name.rpartition(".")
+    if layer and not double:
+        raise SpecError(name, "sets one layer of a double design, but the base is a single layer",
+                        f"{field} without {layer}.")
+
+
 def design_of(study: Study, point: dict[str, Any]) -> Any:
     """The study's base design with the point's spec fields set (validated as a spec file is)."""
     changes = {k: v for k, v in point.items() if k != "sheet" and k not in SHEET_FIELDS}
     data = study.base.to_dict()
     double = "outer" in data
     for name, value in changes.items():
+        check_layer_axis(name, double)
         layer, _, field = name.rpartition(".")
         if double:
             for part in ([layer] if layer else ["outer", "inner"]):
                 data[part][field] = value
-        elif layer:
-            raise SpecError(name, "sets one layer of a double design, but the base is a single layer",
-                            f"{field} without {layer}.")
         else:
             data[field] = value
     return study.read_design(data)
