@@ -47,7 +47,6 @@ def _sane_columns() -> None:
             os.environ["COLUMNS"] = str(MAX_COLUMNS if width > MAX_COLUMNS else 80)
 
 
-
 DEBUG_ON = ("1", "true", "yes", "on")       # what REBO_DEBUG turns debugging on with ("0", "" and the rest: off)
 
 

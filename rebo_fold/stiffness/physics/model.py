@@ -3,8 +3,8 @@
 It plugs one layer's solve (``layer.solve.layer_stiffness``) into ``predict``,
 ``force_stroke`` (``layer.stroke``) and ``design`` (``design.designer``), and
 gives every K its interval (``design.uncertainty``) and its calibration's name
-(``sheets.calibration``).  It is the top of the physics folder: nothing in it
-imports this module.
+(``sheets.calibration``).  It sits above ``sheets/``, ``layer/`` and ``design/``,
+which never import it (they are handed the model); ``lab/`` sits above it.
 """
 
 from __future__ import annotations
@@ -112,10 +112,10 @@ class PhysicsModel:
                 "formulation": "flat shell triangles (DKT bending + GT9 membrane) on the exact folded rest state, "
                                "finite-width crease line springs, rigid-plate rig; small strain",
                 "discretisation": self.level_text(), "rig": self.rig.describe(), "sheet": self.sheet.to_dict(),
-                "calibration": {"version": fit.version, "applies": self.calibration_text(), "kind": source["kind"],
+                "calibration": {"version": fit.version, "applies": source["name"], "kind": source["kind"],
                                 "constants_fitted": source["constants_fitted"], "fitted": source["fitted"],
                                 "fitted_to": source["fitted_to"], "rms_N_per_m": fit.rms},
-                "caveat": self.caveat(),
+                "caveat": _caveat(source),
                 "beta_range_deg": list(self.domain.beta_range), "material": self.sheet.name,
                 "reference": "OpenSees ShellDKGT and ASDShellT3 on the same mesh (docs/physics.md)"}
 
@@ -144,10 +144,7 @@ class PhysicsModel:
         (``sheets.calibration.provenance``)."""
         from .sheets.calibration import provenance
 
-        source = provenance(self.sheet)
-        return {"text": source["caveat"], "hookean_share_model": source["hookean_share_model"],
-                "hookean_share_measured_at_least": source["hookean_share_measured_at_least"],
-                "constants_fitted": source["constants_fitted"]}
+        return _caveat(provenance(self.sheet))
 
     def interval(self, spec: ReboSpec):
         """The interval of one layer's K (``uncertainty.interval``: discretisation, calibration, model)."""
@@ -232,6 +229,13 @@ class PhysicsModel:
 
 # the registered model (stiffness.registry): the paper's calibrated sheet, fast level, the test rig
 DEFAULT_MODEL = PhysicsModel()
+
+
+def _caveat(source: dict[str, Any]) -> dict[str, Any]:
+    """The caveat's part of a ``provenance``: its text, the Hookean shares and the constants fitted."""
+    return {"text": source["caveat"], "hookean_share_model": source["hookean_share_model"],
+            "hookean_share_measured_at_least": source["hookean_share_measured_at_least"],
+            "constants_fitted": source["constants_fitted"]}
 
 
 # The entry points of the package with the model as an option (``physics.__init__``): the modules below take it
